@@ -1,0 +1,23 @@
+# engine: the pipeline stages over plain data, and the command line (engine/cli).
+add_library(plinth_engine STATIC
+  datasets_path.cpp
+  file_bytes.cpp
+  model.cpp
+  model_summary.cpp
+  read_assimp.cpp
+  read_off.cpp
+  read_pcd.cpp
+  read_ply.cpp
+  repair.cpp
+  text_scanner.cpp
+)
+target_include_directories(plinth_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(plinth_engine PRIVATE
+                           PLINTH_DATASETS_DEFAULT="${PLINTH_DATASETS_DEFAULT}")
+target_link_libraries(plinth_engine
+  PUBLIC plinth_kernels plinth_datasets nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp plinth_warnings)
+
+add_executable(plinth cli/main.cpp cli/demo.cpp)
+target_link_libraries(plinth PRIVATE plinth_engine CLI11::CLI11 plinth_warnings)
+target_compile_definitions(plinth PRIVATE PLINTH_VERSION="${PROJECT_VERSION}")

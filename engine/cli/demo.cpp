@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/cli/demo.h"
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "datasets/generated/generated_models.h"
+#include "engine/error.h"
+#include "engine/model.h"
+#include "engine/model_summary.h"
+
+namespace plinth {
+namespace {
+
+struct DemoItem {
+  std::string label;
+  std::string source;
+  LoadOptions options;
+};
+
+// one table row: what loaded, how big, whether closed, what was repaired, how long it took
+bool print_row(const DemoItem& item, std::ostream& out) {
+  char line[512];
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const Model m = load_model(item.source, item.options);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const std::string closed =
+        m.stats.closed ? "yes, genus " + std::to_string(m.stats.genus.value_or(0)) : "no";
+    std::snprintf(line, sizeof line, "%-34s %-22s %8lld %-13s %10.4g %11s %8.1f  %s\n",
+                  item.label.c_str(), m.format.c_str(), static_cast<long long>(m.stats.triangles),
+                  closed.c_str(), m.stats.area,
+                  m.stats.volume ? std::to_string(*m.stats.volume).c_str() : "-", ms,
+                  repairs_text(m.repairs).c_str());
+    out << line;
+    return true;
+  } catch (const InputError& e) {
+    out << item.label << ": error: " << e.what() << "\n";
+    return false;
+  }
+}
+
+}  // namespace
+
+int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream& out) {
+  char header[256];
+  std::snprintf(header, sizeof header, "%-34s %-22s %8s %-13s %10s %11s %8s  %s\n", "model",
+                "format", "tris", "closed", "area m2", "volume m3", "ms", "repairs");
+
+  // every generated model, as tests know them
+  out << "plinth demo: load, repair and measure models\n\ngenerated models (datasets/generated)\n"
+      << header;
+  bool ok = true;
+  for (const gen::GeneratorInfo& g : gen::generators()) {
+    ok = print_row({g.name, "gen:" + g.name, {}}, out) && ok;
+  }
+
+  // a few real ones of each kind, when the shared folder is there
+  if (!datasets) {
+    out << "\nno shared datasets folder (set PLINTH_DATASETS): real models skipped\n";
+  } else {
+    const std::filesystem::path& d = *datasets;
+    LoadOptions psb;
+    psb.longest_side = 0.3;  // PSB models have no units
+    const std::vector<DemoItem> real = {
+        {"ycb/025_mug.ply", (d / "ycb/025_mug.ply").string(), {}},
+        {"ycb/003_cracker_box.ply", (d / "ycb/003_cracker_box.ply").string(), {}},
+        {"objects/duck.obj", (d / "objects/duck.obj").string(), {}},
+        {"psb/table0.off (longest side 0.3)", (d / "psb/table0.off").string(), psb},
+        {"psb/fish0.off (longest side 0.3)", (d / "psb/fish0.off").string(), psb},
+        {"scenes/kiva_pod.stl", (d / "scenes/kiva_pod.stl").string(), {}},
+        {"morse/furnitures/basic_desk.off",
+         (d / "scenes/morse/furnitures/basic_desk.off").string(),
+         {}},
+        {"clouds/table_scene_mug_stereo...",
+         (d / "clouds/table_scene_mug_stereo_textured.pcd").string(),
+         {}},
+    };
+    out << "\nreal models (" << d.string() << ")\n" << header;
+    for (const DemoItem& item : real) {
+      ok = print_row(item, out) && ok;
+    }
+  }
+  out << "\nmore: plinth info MODEL [--json], plinth models, plinth --help\n";
+  return ok ? 0 : 1;
+}
+
+}  // namespace plinth

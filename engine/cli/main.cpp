@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// plinth's command line: parses, calls the engine, prints. Exit codes: 0 success, 2 bad input
+// (a file or an argument), 1 an internal failure.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "datasets/generated/generated_models.h"
+#include "engine/cli/demo.h"
+#include "engine/datasets_path.h"
+#include "engine/error.h"
+#include "engine/model.h"
+#include "engine/model_summary.h"
+
+namespace {
+
+// the options every command that reads models takes
+void add_load_options(CLI::App* cmd, plinth::LoadOptions& o) {
+  auto* scale = cmd->add_option("--scale", o.scale, "Multiply the file's coordinates by this")
+                    ->check(CLI::PositiveNumber);
+  cmd->add_option("--longest-side", o.longest_side,
+                  "Scale so the bounding box's longest side is this many metres (unitless models "
+                  "such as PSB's)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(scale);
+  cmd->add_option("--weld-tolerance", o.weld_tolerance,
+                  "Weld vertices closer than this, metres (default: 1e-6 of the bounding-box "
+                  "diagonal)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--parts", o.parts, "merge: one mesh welded across parts; keep: parts apart")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, plinth::PartMode>{
+          {"merge", plinth::PartMode::kMerge}, {"keep", plinth::PartMode::kKeep}}));
+  cmd->add_flag("--strict", o.strict,
+                "A face that lists a vertex twice is an error (by default it is dropped and "
+                "counted)");
+  cmd->add_option("--max-edge", o.grid.max_edge,
+                  "Point clouds: drop grid triangles with an edge longer than this, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-depth-jump", o.grid.max_depth_jump,
+                  "Point clouds: drop grid triangles whose corners' ranges differ by more than "
+                  "this fraction of the nearest")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "plinth: plans where a robot can set a grasped object down (Harada et al.'s object "
+      "placement planner as a batch engine).\n\nA MODEL is a file (OFF, PLY, OBJ, STL, glTF/GLB, "
+      "Collada and the other formats assimp reads; PCD point clouds) or a generated model "
+      "gen:NAME[:key=value,...] (see `plinth models`).",
+      "plinth"};
+  app.set_version_flag("--version", std::string("plinth ") + PLINTH_VERSION);
+  app.require_subcommand(1);
+
+  // plinth info
+  plinth::LoadOptions load;
+  std::string model_path;
+  bool json = false;
+  std::string json_file;
+  auto* info = app.add_subcommand("info",
+                                  "Load and repair a model, print what it is and what "
+                                  "was repaired");
+  info->add_option("MODEL", model_path, "Model file or gen:NAME")->required();
+  auto* json_flag = info->add_flag("--json", json, "Print JSON instead of text");
+  info->add_option("--json-file", json_file, "Also write the JSON to this file")
+      ->excludes(json_flag);
+  add_load_options(info, load);
+
+  // plinth models
+  auto* models = app.add_subcommand("models", "List the generated models and their parameters");
+
+  // plinth demo
+  auto* demo = app.add_subcommand("demo", "Load, repair and summarise generated and real models");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // usage errors are bad input: exit 2 (help and version exit 0)
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  try {
+    if (info->parsed()) {
+      const plinth::Model model = plinth::load_model(model_path, load);
+      const nlohmann::json j = plinth::model_json(model);
+      if (json) {
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::cout << plinth::model_text(model);
+      }
+      if (!json_file.empty()) {
+        // write beside, then rename: never a half-written file
+        const std::string tmp = json_file + ".tmp";
+        {
+          std::ofstream f(tmp);
+          f << j.dump(2) << "\n";
+          if (!f) {
+            throw plinth::InputError(json_file, "cannot write the JSON file");
+          }
+        }
+        if (std::rename(tmp.c_str(), json_file.c_str()) != 0) {
+          std::remove(tmp.c_str());
+          throw plinth::InputError(json_file, "cannot write the JSON file");
+        }
+      }
+      return 0;
+    }
+    if (models->parsed()) {
+      for (const auto& g : plinth::gen::generators()) {
+        std::cout << "gen:" << g.name << "\n    " << g.description << "\n   ";
+        for (const auto& [key, value] : g.defaults) {
+          std::cout << " " << key << "=" << value;
+        }
+        std::cout << "\n";
+      }
+      return 0;
+    }
+    if (demo->parsed()) {
+      return plinth::run_demo(plinth::shared_datasets(), std::cout);
+    }
+  } catch (const plinth::InputError& e) {
+    std::cerr << "plinth: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "plinth: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "plinth: internal error: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "plinth: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}

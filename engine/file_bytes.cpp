@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/file_bytes.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/error.h"
+
+namespace plinth {
+
+int64_t check_model_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) {
+    throw InputError(path, "no such file");
+  }
+  if (fs::is_directory(status)) {
+    throw InputError(path, "is a folder, not a model file");
+  }
+  const auto size = fs::file_size(path, ec);
+  if (ec) {
+    throw InputError(path, "cannot read its size: " + ec.message());
+  }
+  if (size == 0) {
+    throw InputError(path, "empty file (0 bytes)");
+  }
+  if (static_cast<int64_t>(size) > kMaxModelFileBytes) {
+    throw InputError(path, "file is " + std::to_string(size) + " bytes, more than the limit of " +
+                               std::to_string(kMaxModelFileBytes));
+  }
+  return static_cast<int64_t>(size);
+}
+
+std::string read_file_bytes(const std::string& path) {
+  const int64_t size = check_model_file(path);
+
+  // read it whole
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+  }
+  std::string bytes(static_cast<size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (in.gcount() != static_cast<std::streamsize>(size)) {
+    throw InputError(
+        path, "read " + std::to_string(in.gcount()) + " of " + std::to_string(size) + " bytes");
+  }
+  return bytes;
+}
+
+}  // namespace plinth

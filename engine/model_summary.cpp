@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/model_summary.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace plinth {
+namespace {
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string vec_text(const Eigen::Vector3d& v) {
+  return "[" + fmt("%.6g", v.x()) + ", " + fmt("%.6g", v.y()) + ", " + fmt("%.6g", v.z()) + "]";
+}
+
+}  // namespace
+
+std::string repairs_text(const RepairReport& r) {
+  std::string out;
+  auto add = [&](int64_t n, const char* what) {
+    if (n) {
+      out += (out.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+    }
+  };
+  add(r.welded_vertices, "vertices welded");
+  add(r.unreferenced_vertices, "unused vertices dropped");
+  add(r.degenerate_faces, "degenerate faces dropped");
+  add(r.zero_area_faces, "zero-area faces kept");
+  add(r.duplicate_faces, "duplicate faces dropped");
+  add(r.folded_faces, "folded faces dropped");
+  add(r.flipped_faces, "faces flipped");
+  add(r.polygons_split, "polygons triangulated");
+  add(r.orientation_conflicts, "edges left unorientable");
+  return out.empty() ? "none" : out;
+}
+
+nlohmann::json model_json(const Model& m) {
+  const MeshStats& s = m.stats;
+  const RepairReport& r = m.repairs;
+  nlohmann::json j = {
+      {"model", m.source},
+      {"format", m.format},
+      {"scale", m.scale},
+      {"vertices", s.vertices},
+      {"triangles", s.triangles},
+      {"file_faces", m.mesh.file_faces},
+      {"parts", s.parts},
+      {"components", s.components},
+      {"closed", s.closed},
+      {"genus", s.genus ? nlohmann::json(*s.genus) : nlohmann::json(nullptr)},
+      {"border_edges", s.border_edges},
+      {"nonmanifold_edges", s.nonmanifold_edges},
+      {"bbox", {{"min", vec(s.bbox_min)}, {"max", vec(s.bbox_max)}}},
+      {"area", s.area},
+      {"volume", s.volume ? nlohmann::json(*s.volume) : nlohmann::json(nullptr)},
+      {"centroid", vec(m.centroid())},
+      {"centroid_kind", s.volume_centroid ? "volume" : "surface"},
+      {"surface_centroid", vec(s.surface_centroid)},
+      {"weld_tolerance", m.weld_tolerance},
+      {"repairs",
+       {{"welded_vertices", r.welded_vertices},
+        {"unreferenced_vertices", r.unreferenced_vertices},
+        {"degenerate_faces", r.degenerate_faces},
+        {"zero_area_faces", r.zero_area_faces},
+        {"duplicate_faces", r.duplicate_faces},
+        {"folded_faces", r.folded_faces},
+        {"flipped_faces", r.flipped_faces},
+        {"polygons_split", r.polygons_split},
+        {"orientation_conflicts", r.orientation_conflicts}}},
+  };
+  if (m.from_cloud) {
+    j["cloud"] = {{"points", m.cloud_points},
+                  {"invalid_points", m.cloud_invalid_points},
+                  {"dropped_triangles", m.cloud_dropped_triangles}};
+  }
+  return j;
+}
+
+std::string model_text(const Model& m) {
+  const MeshStats& s = m.stats;
+  std::ostringstream out;
+  const Eigen::Vector3d size = s.bbox_max - s.bbox_min;
+  out << "model        " << m.source << " (" << m.format << ")\n";
+  out << "vertices     " << s.vertices << "\n";
+  out << "triangles    " << s.triangles << " (from " << m.mesh.file_faces << " file faces)\n";
+  out << "parts        " << s.parts << ", " << s.components << " connected components\n";
+  out << "closed       " << (s.closed ? "yes" : "no");
+  if (s.genus) {
+    out << ", genus " << *s.genus;
+  }
+  out << " (" << s.border_edges << " border edges, " << s.nonmanifold_edges
+      << " non-manifold edges)\n";
+  out << "bounding box " << vec_text(s.bbox_min) << " .. " << vec_text(s.bbox_max) << " m, size "
+      << fmt("%.4g", size.x()) << " x " << fmt("%.4g", size.y()) << " x " << fmt("%.4g", size.z())
+      << (m.scale != 1.0 ? " (scaled by " + fmt("%.6g", m.scale) + ")" : "") << "\n";
+  out << "area         " << fmt("%.6g", s.area) << " m²\n";
+  out << "volume       " << (s.volume ? fmt("%.6g", *s.volume) + " m³" : "- (not closed)") << "\n";
+  out << "centroid     " << vec_text(m.centroid()) << " m ("
+      << (s.volume_centroid ? "of the volume" : "of the surface") << ")\n";
+  if (m.from_cloud) {
+    out << "cloud        " << m.cloud_points << " points, " << m.cloud_invalid_points
+        << " missing, " << m.cloud_dropped_triangles
+        << " triangles cut at depth jumps or long edges\n";
+  }
+  out << "repairs      " << repairs_text(m.repairs) << "\n";
+  return out.str();
+}
+
+}  // namespace plinth

@@ -1,0 +1,14 @@
+# kernels: hot loops over plain arrays, one algorithm per file; nothing here knows of files,
+# models, sweeps or the command line.
+add_library(plinth_kernels STATIC
+  face_adjacency.cpp
+  grid_triangulation.cpp
+  lzf_decompress.cpp
+  mesh_integrals.cpp
+  orient_faces.cpp
+  polygon_triangulation.cpp
+  weld_vertices.cpp
+)
+target_include_directories(plinth_kernels PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse
+                      plinth_warnings)

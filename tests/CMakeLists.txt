@@ -1,0 +1,27 @@
+# tests: GoogleTest, mirroring the source paths (tests/kernels/x_test.cpp tests kernels/x.cpp).
+# One binary; ctest runs each test on its own (gtest_discover_tests).
+include(GoogleTest)
+add_executable(plinth_tests
+  datasets/generated/generated_models_test.cpp
+  engine/cli/main_test.cpp
+  engine/model_test.cpp
+  engine/read_assimp_test.cpp
+  engine/read_off_test.cpp
+  engine/read_pcd_test.cpp
+  engine/read_ply_test.cpp
+  engine/repair_test.cpp
+  engine/shared_datasets_test.cpp
+  kernels/face_adjacency_test.cpp
+  kernels/grid_triangulation_test.cpp
+  kernels/lzf_decompress_test.cpp
+  kernels/mesh_integrals_test.cpp
+  kernels/orient_faces_test.cpp
+  kernels/polygon_triangulation_test.cpp
+  kernels/weld_vertices_test.cpp
+)
+target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main plinth_warnings)
+target_compile_definitions(plinth_tests PRIVATE
+  PLINTH_BINARY="$<TARGET_FILE:plinth>"
+  PLINTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(plinth_tests plinth)
+gtest_discover_tests(plinth_tests DISCOVERY_TIMEOUT 60)

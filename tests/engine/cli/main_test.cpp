@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The plinth binary as a user meets it: exit codes, messages naming the file, JSON output.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "tests/test_files.h"
+
+namespace plinth {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// run `plinth ARGS`, capturing both streams and the exit code
+CliRun plinth(const std::string& args) {
+  const std::string err_file = (test::temp_dir() / "stderr.txt").string();
+  const std::string cmd = std::string(PLINTH_BINARY) + " " + args + " 2>" + err_file;
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  for (size_t n; (n = fread(buf.data(), 1, buf.size(), pipe)) > 0;) {
+    r.out.append(buf.data(), n);
+  }
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+TEST(Cli, MalformedFilesExitTwoNamingTheFile) {
+  const std::string dir = std::string(PLINTH_TEST_DATA) + "/bad/";
+  std::ifstream manifest(dir + "expected.tsv");
+  ASSERT_TRUE(manifest) << "missing " << dir << "expected.tsv";
+  int cases = 0;
+  for (std::string line; std::getline(manifest, line);) {
+    if (line.empty() || line[0] == '#') {
+      continue;
+    }
+    std::istringstream fields(line);
+    std::string file, message, args;
+    std::getline(fields, file, '\t');
+    std::getline(fields, message, '\t');
+    std::getline(fields, args);
+    const CliRun r = plinth("info '" + dir + file + "' " + args);
+    SCOPED_TRACE(file + " " + args);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(dir + file));
+    EXPECT_THAT(r.err, HasSubstr(message));
+    EXPECT_TRUE(r.out.empty()) << "no half-written output: " << r.out;
+    ++cases;
+  }
+  EXPECT_GE(cases, 25);
+}
+
+TEST(Cli, InfoJsonDescribesTheModel) {
+  const CliRun r = plinth("info gen:cube:side=0.2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["triangles"], 12);
+  EXPECT_EQ(j["closed"], true);
+  EXPECT_EQ(j["genus"], 0);
+  EXPECT_NEAR(j["volume"].get<double>(), 0.008, 1e-12);
+  EXPECT_NEAR(j["area"].get<double>(), 0.24, 1e-12);
+  EXPECT_EQ(j["centroid_kind"], "volume");
+  EXPECT_EQ(j["repairs"]["flipped_faces"], 0);
+}
+
+TEST(Cli, InfoTextAndJsonFile) {
+  const std::string json_path = (test::temp_dir() / "mug.json").string();
+  const CliRun r = plinth("info gen:mug --json-file " + json_path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("closed       yes, genus 1"));
+  std::ifstream f(json_path);
+  EXPECT_EQ(nlohmann::json::parse(f)["genus"], 1);
+}
+
+TEST(Cli, OpenModelHasNoVolume) {
+  const std::string path =
+      test::write_file("sheet.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const CliRun r = plinth("info " + path + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["closed"], false);
+  EXPECT_TRUE(j["volume"].is_null());
+  EXPECT_EQ(j["border_edges"], 3);
+  EXPECT_EQ(j["centroid_kind"], "surface");
+}
+
+TEST(Cli, UsageErrorsExitTwoAndHelpExitsZero) {
+  EXPECT_EQ(plinth("--help").code, 0);
+  EXPECT_EQ(plinth("info --help").code, 0);
+  EXPECT_EQ(plinth("").code, 2);
+  EXPECT_EQ(plinth("info").code, 2);
+  EXPECT_EQ(plinth("info gen:cube --no-such-flag").code, 2);
+  EXPECT_EQ(plinth("info gen:cube --scale -1").code, 2);
+  EXPECT_EQ(plinth("info gen:cube --scale 2 --longest-side 1").code, 2);
+  const CliRun unknown = plinth("info gen:sphere");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("gen:sphere: unknown generated model"));
+}
+
+TEST(Cli, ModelsListsEveryGenerator) {
+  const CliRun r = plinth("models");
+  ASSERT_EQ(r.code, 0);
+  for (const char* name : {"gen:cube", "gen:mug", "gen:table", "gen:shelf", "gen:tilted_plane"}) {
+    EXPECT_THAT(r.out, HasSubstr(name));
+  }
+}
+
+TEST(Cli, DemoRunsWithoutTheSharedDatasets) {
+  const CliRun r = plinth("demo");
+  // PLINTH_DATASETS is not overridden here: the demo shows real models when the folder exists
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("mug"));
+  const std::string missing = "PLINTH_DATASETS=" + (test::temp_dir() / "none").string() + " ";
+  const std::string cmd = missing + std::string(PLINTH_BINARY) + " demo";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  for (size_t n; (n = fread(buf.data(), 1, buf.size(), pipe)) > 0;) {
+    out.append(buf.data(), n);
+  }
+  EXPECT_EQ(WEXITSTATUS(pclose(pipe)), 0);
+  EXPECT_THAT(out, HasSubstr("no shared datasets folder"));
+}
+
+}  // namespace
+}  // namespace plinth

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "kernels/face_adjacency.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "tests/kernels/test_meshes.h"
+
+namespace plinth {
+namespace {
+
+TEST(FaceAdjacency, CubeHasEighteenManifoldEdges) {
+  MatX3d V;
+  MatX3i F;
+  test::unit_cube(V, F);
+  const FaceAdjacency adj = face_adjacency(F, V.rows());
+  ASSERT_EQ(adj.num_edges(), 18u);
+  for (size_t e = 0; e < adj.num_edges(); ++e) {
+    EXPECT_EQ(adj.edge_valence(e), 2);
+    EXPECT_LT(adj.edge_vertices[e][0], adj.edge_vertices[e][1]);
+  }
+  // every triangle of a closed mesh has three neighbours
+  for (int f = 0; f < 12; ++f) {
+    EXPECT_EQ(adj.neighbor_offsets[size_t(f + 1)] - adj.neighbor_offsets[size_t(f)], 3);
+  }
+}
+
+TEST(FaceAdjacency, FinIsMarkedNonManifold) {
+  // three triangles on the edge (0, 1), and one apart
+  MatX3d V = MatX3d::Zero(6, 3);
+  MatX3i F(4, 3);
+  F << 0, 1, 2, 1, 0, 3, 0, 1, 4, 2, 3, 5;
+  const FaceAdjacency adj = face_adjacency(F, V.rows());
+  int nonmanifold = 0;
+  for (size_t e = 0; e < adj.num_edges(); ++e) {
+    if (adj.edge_valence(e) >= 3) {
+      ++nonmanifold;
+      EXPECT_EQ(adj.edge_vertices[e], (std::array<int32_t, 2>{0, 1}));
+    }
+  }
+  EXPECT_EQ(nonmanifold, 1);
+  // face 0's neighbours are the other two fin faces, reached across the fin edge
+  const std::vector<int32_t> n0(adj.neighbors.begin() + adj.neighbor_offsets[0],
+                                adj.neighbors.begin() + adj.neighbor_offsets[1]);
+  EXPECT_EQ(n0, (std::vector<int32_t>{1, 2}));
+}
+
+TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
+  // a 20 x 20 grid of quads split into triangles, with a few faces repeating a vertex
+  const int n = 20;
+  MatX3d V = MatX3d::Zero((n + 1) * (n + 1), 3);
+  std::vector<Eigen::Vector3i> tris;
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      const int a = r * (n + 1) + c;
+      tris.emplace_back(a, a + 1, a + n + 2);
+      tris.emplace_back(a, a + n + 2, a + n + 1);
+    }
+  }
+  tris.emplace_back(5, 5, 6);
+  MatX3i F(int(tris.size()), 3);
+  for (size_t t = 0; t < tris.size(); ++t) {
+    F.row(int(t)) = tris[t].transpose();
+  }
+  const FaceAdjacency adj = face_adjacency(F, V.rows());
+
+  // reference: every undirected edge and its faces, from a map
+  std::map<std::pair<int, int>, std::set<int>> ref;
+  for (int f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      if (a != b) {
+        ref[{std::min(a, b), std::max(a, b)}].insert(f);
+      }
+    }
+  }
+  ASSERT_EQ(adj.num_edges(), ref.size());
+  size_t e = 0;
+  for (const auto& [key, faces] : ref) {
+    EXPECT_EQ(adj.edge_vertices[e][0], key.first);
+    EXPECT_EQ(adj.edge_vertices[e][1], key.second);
+    const std::set<int> got(adj.edge_faces.begin() + adj.edge_face_offsets[e],
+                            adj.edge_faces.begin() + adj.edge_face_offsets[e + 1]);
+    EXPECT_EQ(got, faces);
+    ++e;
+  }
+  // face_edges points back at the edge of each side; the degenerate side has none
+  for (int f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t edge = adj.face_edges[size_t(3 * f + k)];
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      if (a == b) {
+        EXPECT_EQ(edge, -1);
+      } else {
+        ASSERT_GE(edge, 0);
+        EXPECT_EQ(adj.edge_vertices[size_t(edge)][0], std::min(a, b));
+        EXPECT_EQ(adj.edge_vertices[size_t(edge)][1], std::max(a, b));
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace plinth
