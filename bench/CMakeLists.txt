@@ -1,0 +1,22 @@
+# bench: Google Benchmark suites, one per stage (bench/<stage>_bench.cpp), registered by
+# plinth_add_benchmark; `cmake --build build --target bench-run` (or `make bench`) runs them all
+# and writes JSON to build/bench-results/.
+set(PLINTH_BENCH_RESULTS ${CMAKE_BINARY_DIR}/bench-results)
+set(PLINTH_BENCH_TARGETS "")
+
+function(plinth_add_benchmark name)
+  add_executable(${name} ${name}.cpp bench_models.cpp)
+  target_link_libraries(${name} PRIVATE plinth_engine benchmark::benchmark plinth_warnings)
+  target_compile_definitions(${name} PRIVATE PLINTH_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  set(PLINTH_BENCH_TARGETS ${PLINTH_BENCH_TARGETS} ${name} PARENT_SCOPE)
+endfunction()
+
+plinth_add_benchmark(model_bench)
+
+add_custom_target(bench-run
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PLINTH_BENCH_RESULTS}
+  COMMAND $<TARGET_FILE:model_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/model_bench.json
+          --benchmark_out_format=json --benchmark_repetitions=3
+          --benchmark_report_aggregates_only=true
+  DEPENDS ${PLINTH_BENCH_TARGETS}
+  USES_TERMINAL)
