@@ -16,7 +16,9 @@ std::string fmt(const char* format, double v) {
 }
 
 std::string vec_text(const Eigen::Vector3d& v) {
-  return "[" + fmt("%.6g", v.x()) + ", " + fmt("%.6g", v.y()) + ", " + fmt("%.6g", v.z()) + "]";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[%.6g, %.6g, %.6g]", v.x(), v.y(), v.z());
+  return buf;
 }
 
 }  // namespace
@@ -25,7 +27,8 @@ std::string repairs_text(const RepairReport& r) {
   std::string out;
   auto add = [&](int64_t n, const char* what) {
     if (n) {
-      out += (out.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+      // appended piece by piece (GCC 12 warns falsely on a chain of string +)
+      out.append(out.empty() ? "" : ", ").append(std::to_string(n)).append(" ").append(what);
     }
   };
   add(r.welded_vertices, "vertices welded");

@@ -57,6 +57,30 @@ TEST(ReadAssimp, GltfNodeTransformIsApplied) {
   EXPECT_FLOAT_EQ(s.parts[0].V(2, 1), 2.0f);
 }
 
+TEST(ReadAssimp, GlbBinaryChunkIsRead) {
+  // the same triangle as a GLB: JSON chunk without a buffer uri, then the BIN chunk
+  std::string json = kGltf;
+  const size_t uri = json.find(", \"uri\"");
+  json.erase(uri, json.find('}', uri) - uri);
+  while (json.size() % 4) {
+    json += ' ';
+  }
+  std::string bin;
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const uint16_t idx[3] = {0, 1, 2};
+  bin.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  bin.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  bin.append(2, '\0');
+  auto word = [](uint32_t w) { return std::string(reinterpret_cast<const char*>(&w), 4); };
+  const uint32_t total = uint32_t(12 + 8 + json.size() + 8 + bin.size());
+  const std::string glb = word(0x46546C67) + word(2) + word(total) + word(uint32_t(json.size())) +
+                          word(0x4E4F534A) + json + word(uint32_t(bin.size())) + word(0x004E4942) +
+                          bin;
+  const Soup s = read_assimp(test::write_file("t.glb", glb));
+  ASSERT_EQ(s.parts.size(), 1u);
+  EXPECT_FLOAT_EQ(s.parts[0].V(1, 0), 12.0f);
+}
+
 constexpr char kCollada[] = R"(<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
   <asset><unit name="meter" meter="1"/><up_axis>Z_UP</up_axis></asset>
