@@ -12,10 +12,14 @@ function(plinth_add_benchmark name)
 endfunction()
 
 plinth_add_benchmark(model_bench)
+plinth_add_benchmark(cluster_bench)
 
 add_custom_target(bench-run
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PLINTH_BENCH_RESULTS}
   COMMAND $<TARGET_FILE:model_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/model_bench.json
+          --benchmark_out_format=json --benchmark_repetitions=3
+          --benchmark_report_aggregates_only=true
+  COMMAND $<TARGET_FILE:cluster_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/cluster_bench.json
           --benchmark_out_format=json --benchmark_repetitions=3
           --benchmark_report_aggregates_only=true
   DEPENDS ${PLINTH_BENCH_TARGETS}

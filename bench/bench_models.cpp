@@ -27,6 +27,7 @@ void append(Model& scene, const Model& part) {
   s.face_source.insert(s.face_source.end(), p.face_source.begin(), p.face_source.end());
   s.face_part.insert(s.face_part.end(), p.face_part.size(), int32_t(s.part_names.size()));
   s.part_names.push_back(part.source);
+  scene.from_cloud = scene.from_cloud || part.from_cloud;
 }
 
 }  // namespace

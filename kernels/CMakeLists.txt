@@ -6,6 +6,7 @@ add_library(plinth_kernels STATIC
   lzf_decompress.cpp
   mesh_integrals.cpp
   orient_faces.cpp
+  planar_clusters.cpp
   polygon_triangulation.cpp
   weld_vertices.cpp
 )

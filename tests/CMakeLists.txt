@@ -16,6 +16,7 @@ add_executable(plinth_tests
   kernels/lzf_decompress_test.cpp
   kernels/mesh_integrals_test.cpp
   kernels/orient_faces_test.cpp
+  kernels/planar_clusters_test.cpp
   kernels/polygon_triangulation_test.cpp
   kernels/weld_vertices_test.cpp
 )

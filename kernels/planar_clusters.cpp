@@ -1,0 +1,284 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "kernels/planar_clusters.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <queue>
+
+namespace plinth {
+namespace {
+
+// what a cluster carries: exact moments, and conservative bounds for the planarity tests
+struct Cluster {
+  double area = 0;
+  Eigen::Vector3d m1 = Eigen::Vector3d::Zero();  // ∫ p dA
+  Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();  // ∫ p pᵀ dA
+  Eigen::Vector3d ns = Eigen::Vector3d::Zero();  // Σ A_f n_f
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double lo = 0, hi = 0;  // normal·(p - centroid) over the vertices lies in [lo, hi]
+  double radius = 0;      // |p - centroid| <= radius over the vertices
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // face normals lie within `half` of axis
+  double half = -1;                                 // < 0: no face with a normal yet
+  std::vector<int32_t> faces;
+};
+
+// the fitted plane of some moments
+struct Fit {
+  Eigen::Vector3d normal;
+  Eigen::Vector3d centroid;
+  double variance;  // area-weighted mean squared distance to the plane
+  double cost;
+};
+
+Fit fit(double area, const Eigen::Vector3d& m1, const Eigen::Matrix3d& m2,
+        const Eigen::Vector3d& ns, double inv_t2) {
+  Fit f;
+  if (area <= 0) {
+    f.normal = ns.norm() > 0 ? Eigen::Vector3d(ns.normalized()) : Eigen::Vector3d::UnitZ();
+    f.centroid = Eigen::Vector3d::Zero();
+    f.variance = 0;
+    f.cost = 0;
+    return f;
+  }
+  // covariance about the centroid; its smallest eigenvector is the plane's normal
+  f.centroid = m1 / area;
+  const Eigen::Matrix3d C = m2 / area - f.centroid * f.centroid.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(C);
+  f.normal = eig.eigenvectors().col(0).normalized();
+  if (f.normal.dot(ns) < 0) {
+    f.normal = -f.normal;
+  }
+  f.variance = std::max(0.0, eig.eigenvalues()[0]);
+  f.cost = f.variance * area * inv_t2 + std::max(0.0, area - ns.norm());
+  return f;
+}
+
+double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// the smallest cone (by this construction) holding two cones of directions
+void cone_union(const Eigen::Vector3d& a1, double h1, const Eigen::Vector3d& a2, double h2,
+                Eigen::Vector3d& axis, double& half) {
+  if (h1 < 0 || h2 < 0) {
+    axis = h1 < 0 ? a2 : a1;
+    half = h1 < 0 ? h2 : h1;
+    return;
+  }
+  const double d = angle_between(a1, a2);
+  if (d + h2 <= h1) {
+    axis = a1;
+    half = h1;
+    return;
+  }
+  if (d + h1 <= h2) {
+    axis = a2;
+    half = h2;
+    return;
+  }
+  half = 0.5 * (d + h1 + h2);
+  if (half >= std::numbers::pi || d < 1e-12) {
+    axis = a1;
+    half = std::min(std::numbers::pi, half);
+    return;
+  }
+  // turn a1 towards a2 by (half - h1)
+  const Eigen::Vector3d k = a1.cross(a2).normalized();
+  axis = Eigen::AngleAxisd(half - h1, k) * a1;
+}
+
+struct Entry {
+  double cost;
+  int32_t a, b;
+  bool operator>(const Entry& o) const {
+    if (cost != o.cost) {
+      return cost > o.cost;
+    }
+    return a != o.a ? a > o.a : b > o.b;
+  }
+};
+
+}  // namespace
+
+PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAdjacency& adj,
+                               const PlanarClusterOptions& options) {
+  const int32_t nf = static_cast<int32_t>(F.rows());
+  const double inv_t2 = 1.0 / (options.thickness * options.thickness);
+  PlanarClusters out;
+
+  // work about the bounding-box centre, so the moments keep their precision
+  MatX3d V = V_in;
+  if (V.rows() > 0) {
+    const Eigen::RowVector3d o = 0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff());
+    V.rowwise() -= o;
+  }
+
+  // one cluster per face, with exact moments of the triangle
+  std::vector<Cluster> clusters(static_cast<size_t>(nf));
+  std::vector<int32_t> parent(static_cast<size_t>(nf));
+  for (int32_t f = 0; f < nf; ++f) {
+    Cluster& c = clusters[size_t(f)];
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+    const Eigen::Vector3d cross = (b - a).cross(d - a);
+    const double area = 0.5 * cross.norm();
+    const Eigen::Vector3d s = a + b + d;
+    c.area = area;
+    c.m1 = area * s / 3.0;
+    c.m2 = area / 12.0 *
+           (a * a.transpose() + b * b.transpose() + d * d.transpose() + s * s.transpose());
+    c.centroid = s / 3.0;
+    if (area > 0) {
+      c.normal = cross.normalized();
+      c.ns = area * c.normal;
+      c.axis = c.normal;
+      c.half = 0;
+    }
+    c.radius =
+        std::max({(a - c.centroid).norm(), (b - c.centroid).norm(), (d - c.centroid).norm()});
+    c.lo = c.hi = 0;
+    if (area <= 0) {
+      // no plane of its own: bound the slab by the radius
+      c.lo = -c.radius;
+      c.hi = c.radius;
+    }
+    c.faces = {f};
+    parent[size_t(f)] = f;
+  }
+  auto find = [&](int32_t x) {
+    while (parent[size_t(x)] != x) {
+      parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+      x = parent[size_t(x)];
+    }
+    return x;
+  };
+  auto merged_fit = [&](const Cluster& A, const Cluster& B) {
+    return fit(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns, inv_t2);
+  };
+
+  // the queue: every dual-graph edge once, keyed by its merge cost
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  for (int32_t f = 0; f < nf; ++f) {
+    for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
+         ++q) {
+      const int32_t g = adj.neighbors[size_t(q)];
+      if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g)) {
+        queue.push({merged_fit(clusters[size_t(f)], clusters[size_t(g)]).cost, f, g});
+      }
+    }
+  }
+
+  // scan members: the exact slab interval and radius about (n, c), and the largest face angle
+  auto scan = [&](const Cluster& X, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double& lo,
+                  double& hi, double& radius, double& max_angle) {
+    for (int32_t f : X.faces) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d p = V.row(F(f, k)).transpose() - c;
+        const double h = n.dot(p);
+        lo = std::min(lo, h);
+        hi = std::max(hi, h);
+        radius = std::max(radius, p.norm());
+      }
+      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+      const Eigen::Vector3d cross = (b - a).cross(d - a);
+      if (cross.norm() > 0) {
+        max_angle = std::max(max_angle, angle_between(n, cross.normalized()));
+      }
+    }
+  };
+
+  // merge cheapest first, re-keying stale entries
+  while (!queue.empty()) {
+    const Entry e = queue.top();
+    queue.pop();
+    const int32_t a = find(e.a);
+    const int32_t b = find(e.b);
+    if (a == b) {
+      continue;
+    }
+    Cluster& A = clusters[size_t(std::min(a, b))];
+    Cluster& B = clusters[size_t(std::max(a, b))];
+    const Fit m = merged_fit(A, B);
+    if (m.cost > e.cost * (1 + 1e-12) + 1e-300) {
+      queue.push({m.cost, std::min(a, b), std::max(a, b)});
+      continue;
+    }
+
+    // refuse at once when the spread is surely too wide: spread >= 2 standard deviations
+    if (2.0 * std::sqrt(m.variance) > options.thickness) {
+      continue;
+    }
+
+    // bounds of the merged slab and normal cone from the two clusters' bounds
+    double lo = 0, hi = 0, radius = 0;
+    bool first = true;
+    for (const Cluster* X : {&A, &B}) {
+      const double tilt = (m.normal - X->normal).norm();
+      const double shift = m.normal.dot(X->centroid - m.centroid);
+      const double x_lo = shift + X->lo - tilt * X->radius;
+      const double x_hi = shift + X->hi + tilt * X->radius;
+      lo = first ? x_lo : std::min(lo, x_lo);
+      hi = first ? x_hi : std::max(hi, x_hi);
+      radius = std::max(radius, (X->centroid - m.centroid).norm() + X->radius);
+      first = false;
+    }
+    Eigen::Vector3d axis;
+    double half;
+    cone_union(A.axis, A.half, B.axis, B.half, axis, half);
+    const double angle_bound = half < 0 ? 0 : angle_between(m.normal, axis) + half;
+
+    // undecided by the bounds: scan the members for the exact values
+    if (hi - lo > options.thickness || angle_bound > options.max_angle) {
+      ++out.exact_checks;
+      double e_lo = 0, e_hi = 0, e_radius = 0, e_angle = 0;
+      scan(A, m.normal, m.centroid, e_lo, e_hi, e_radius, e_angle);
+      scan(B, m.normal, m.centroid, e_lo, e_hi, e_radius, e_angle);
+      if (e_hi - e_lo > options.thickness || e_angle > options.max_angle) {
+        continue;
+      }
+      lo = e_lo;
+      hi = e_hi;
+      radius = e_radius;
+      axis = m.normal;
+      half = half < 0 ? -1 : e_angle;
+    }
+
+    // merge the higher-numbered cluster into the lower
+    A.area += B.area;
+    A.m1 += B.m1;
+    A.m2 += B.m2;
+    A.ns += B.ns;
+    A.normal = m.normal;
+    A.centroid = m.centroid;
+    A.lo = lo;
+    A.hi = hi;
+    A.radius = radius;
+    A.axis = axis;
+    A.half = half;
+    if (A.faces.size() < B.faces.size()) {
+      std::swap(A.faces, B.faces);
+    }
+    A.faces.insert(A.faces.end(), B.faces.begin(), B.faces.end());
+    B.faces.clear();
+    B.faces.shrink_to_fit();
+    parent[size_t(std::max(a, b))] = std::min(a, b);
+    ++out.merges;
+  }
+
+  // number the clusters by their lowest face
+  out.face_cluster.assign(size_t(nf), -1);
+  std::vector<int32_t> id(size_t(nf), -1);
+  for (int32_t f = 0; f < nf; ++f) {
+    const int32_t r = find(f);
+    if (id[size_t(r)] < 0) {
+      id[size_t(r)] = out.num_clusters++;
+    }
+    out.face_cluster[size_t(f)] = id[size_t(r)];
+  }
+  return out;
+}
+
+}  // namespace plinth

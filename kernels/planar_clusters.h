@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "kernels/face_adjacency.h"
+#include "kernels/mesh_types.h"
+
+namespace plinth {
+
+/// Bounds every planar cluster must keep.
+struct PlanarClusterOptions {
+  /// Largest slab: spread of a cluster's vertices along its fitted normal, metres.
+  double thickness = 0.005;
+  /// Largest angle between a face's normal and its cluster's fitted normal, radians.
+  double max_angle = 30.0 * 3.14159265358979323846 / 180.0;
+};
+
+/// Faces grouped into planar clusters.
+struct PlanarClusters {
+  std::vector<int32_t> face_cluster;  ///< #F: cluster id, numbered by each cluster's lowest face
+  int32_t num_clusters = 0;
+  int64_t merges = 0;        ///< merges made
+  int64_t exact_checks = 0;  ///< merge tests the O(1) bounds could not decide (member scans)
+};
+
+/// Greedy bottom-up planar clustering over the dual graph (Garland, Willmott and Heckbert's
+/// hierarchical face clustering, with hard planarity bounds).
+///
+/// Every face starts as a cluster carrying its area, first and second area moments and area-
+/// weighted normal sum, so the plane fit of any merge (the smallest eigenvector of the merged
+/// covariance) is O(1). Dual-graph edges wait in a priority queue keyed by the merged cluster's
+/// cost: area-weighted squared distance to its plane over thickness², plus its normal spread
+/// Σ A_f (1 - n·n_f) at the best normal; both only grow as clusters grow, so a stale entry is a
+/// lower bound and is re-keyed when it surfaces rather than re-pushed after every merge. A merge
+/// is refused when the merged slab exceeds `thickness` or a face strays from the fitted normal
+/// by more than `max_angle`. Both are decided in O(1) from per-cluster bounds (a slab interval
+/// with a radius, a cone of face normals) where they suffice, by a scan of the members where
+/// not. Ties go to the lower face ids: the result depends only on the input.
+///
+/// V: #V by 3 positions; F: #F by 3 indices; adj: face_adjacency(F). Faces of zero area have no
+/// normal and no weight, but their vertices still count toward the slab.
+PlanarClusters planar_clusters(const MatX3d& V, const MatX3i& F, const FaceAdjacency& adj,
+                               const PlanarClusterOptions& options = {});
+
+}  // namespace plinth

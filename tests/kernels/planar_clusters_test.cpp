@@ -1,0 +1,199 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "kernels/planar_clusters.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "engine/datasets_path.h"
+#include "engine/model.h"
+#include "tests/kernels/test_meshes.h"
+
+namespace plinth {
+namespace {
+
+PlanarClusters cluster(const Mesh& m, const PlanarClusterOptions& o = {}) {
+  return planar_clusters(m.V, m.F, face_adjacency(m.F, m.V.rows()), o);
+}
+
+// the largest slab and face angle over all clusters, recomputed from the vertices: each
+// cluster's plane fitted afresh (area-weighted), independent of the kernel's bookkeeping
+void worst_cluster(const Mesh& m, const PlanarClusters& c, double& slab, double& angle) {
+  slab = 0;
+  angle = 0;
+  std::map<int32_t, std::vector<int32_t>> members;
+  for (int32_t f = 0; f < m.F.rows(); ++f) {
+    members[c.face_cluster[size_t(f)]].push_back(f);
+  }
+  for (const auto& [id, faces] : members) {
+    double area = 0;
+    Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();
+    for (int32_t f : faces) {
+      const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), d = m.V.row(m.F(f, 2));
+      const Eigen::Vector3d cr = (b - a).cross(d - a);
+      const double A = 0.5 * cr.norm();
+      const Eigen::Vector3d s = a + b + d;
+      area += A;
+      m1 += A * s / 3;
+      m2 +=
+          A / 12 * (a * a.transpose() + b * b.transpose() + d * d.transpose() + s * s.transpose());
+      ns += 0.5 * cr;
+    }
+    if (area <= 0) {
+      continue;
+    }
+    const Eigen::Vector3d c0 = m1 / area;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m2 / area - c0 * c0.transpose());
+    Eigen::Vector3d n = eig.eigenvectors().col(0);
+    if (n.dot(ns) < 0) {
+      n = -n;
+    }
+    double lo = 1e9, hi = -1e9;
+    for (int32_t f : faces) {
+      for (int k = 0; k < 3; ++k) {
+        const double h = n.dot(m.V.row(m.F(f, k)).transpose());
+        lo = std::min(lo, h);
+        hi = std::max(hi, h);
+      }
+      const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), d = m.V.row(m.F(f, 2));
+      const Eigen::Vector3d cr = (b - a).cross(d - a);
+      if (cr.norm() > 0) {
+        angle =
+            std::max(angle, std::atan2(n.cross(cr.normalized()).norm(), n.dot(cr.normalized())));
+      }
+    }
+    slab = std::max(slab, hi - lo);
+  }
+}
+
+TEST(PlanarClusters, CubeHasSixClustersOfTwoFaces) {
+  const Model m = load_model("gen:cube");
+  const PlanarClusters c = cluster(m.mesh);
+  EXPECT_EQ(c.num_clusters, 6);
+  std::map<int32_t, int> sizes;
+  for (int32_t id : c.face_cluster) {
+    ++sizes[id];
+  }
+  for (const auto& [id, n] : sizes) {
+    EXPECT_EQ(n, 2);
+  }
+}
+
+TEST(PlanarClusters, TableTopIsOneClusterDespiteItsGrid) {
+  // the box union splits the top into 25 grid cells (50 triangles): one plane
+  const Model m = load_model("gen:table");
+  const PlanarClusters c = cluster(m.mesh);
+  std::set<int32_t> top;
+  for (int32_t f = 0; f < m.mesh.F.rows(); ++f) {
+    bool at_top = true;
+    for (int k = 0; k < 3; ++k) {
+      at_top = at_top && std::abs(m.mesh.V(m.mesh.F(f, k), 2) - 0.75) < 1e-12;
+    }
+    if (at_top) {
+      top.insert(c.face_cluster[size_t(f)]);
+    }
+  }
+  EXPECT_EQ(top.size(), 1u);
+  // six faces of the top slab's outline, four feet, 16 leg sides, the top's underside
+  EXPECT_EQ(c.num_clusters, 6 + 4 + 16);
+}
+
+TEST(PlanarClusters, CylinderCapsAreWholeAndSidesKeepTheBounds) {
+  const Model m = load_model("gen:cylinder");
+  const PlanarClusterOptions o;
+  const PlanarClusters c = cluster(m.mesh, o);
+  // each cap: all its fan triangles in one cluster holding nothing else
+  for (double z : {0.0, 0.1}) {
+    std::set<int32_t> ids;
+    int cap_faces = 0;
+    for (int32_t f = 0; f < m.mesh.F.rows(); ++f) {
+      bool on = true;
+      for (int k = 0; k < 3; ++k) {
+        on = on && m.mesh.V(m.mesh.F(f, k), 2) == z;
+      }
+      if (on) {
+        ids.insert(c.face_cluster[size_t(f)]);
+        ++cap_faces;
+      }
+    }
+    ASSERT_EQ(ids.size(), 1u);
+    EXPECT_EQ(std::count(c.face_cluster.begin(), c.face_cluster.end(), *ids.begin()), cap_faces);
+  }
+  // the side's 32 facets 11.25 degrees apart: 4 or 5 per cluster fit 30 degrees and 5 mm
+  EXPECT_GE(c.num_clusters, 2 + 32 / 5);
+  EXPECT_LE(c.num_clusters, 2 + 32 / 3);
+  double slab, angle;
+  worst_cluster(m.mesh, c, slab, angle);
+  EXPECT_LE(slab, o.thickness + 1e-12);
+  EXPECT_LE(angle, o.max_angle + 1e-12);
+}
+
+TEST(PlanarClusters, BoundsHoldOnGeneratedModels) {
+  for (const char* spec : {"gen:mug", "gen:mug:segments=128", "gen:four_legged", "gen:shelf",
+                           "gen:tilted_plane", "gen:open_tray"}) {
+    SCOPED_TRACE(spec);
+    const Model m = load_model(spec);
+    for (double t : {0.005, 0.001}) {
+      PlanarClusterOptions o;
+      o.thickness = t;
+      const PlanarClusters c = cluster(m.mesh, o);
+      double slab, angle;
+      worst_cluster(m.mesh, c, slab, angle);
+      EXPECT_LE(slab, t + 1e-12);
+      EXPECT_LE(angle, o.max_angle + 1e-12);
+      EXPECT_LT(c.num_clusters, m.mesh.F.rows());
+    }
+  }
+}
+
+TEST(PlanarClusters, AngleBoundStopsWrappingAroundAThinHandle) {
+  // a 3 x 2 mm handle: a 5 mm slab alone lets clusters wrap around it
+  const Model m = load_model("gen:mug:segments=64,handle_size=0.003");
+  PlanarClusterOptions loose;
+  loose.max_angle = std::numbers::pi;
+  const PlanarClusters without = cluster(m.mesh, loose);
+  const PlanarClusters with = cluster(m.mesh);
+  double slab, angle;
+  worst_cluster(m.mesh, without, slab, angle);
+  EXPECT_GT(angle, std::numbers::pi / 2);  // some cluster holds faces facing apart
+  worst_cluster(m.mesh, with, slab, angle);
+  EXPECT_LE(angle, PlanarClusterOptions{}.max_angle + 1e-12);
+  EXPECT_GT(with.num_clusters, without.num_clusters);
+}
+
+TEST(PlanarClusters, SameResultEveryRun) {
+  const Model m = load_model("gen:mug:segments=96");
+  const PlanarClusters a = cluster(m.mesh);
+  const PlanarClusters b = cluster(m.mesh);
+  EXPECT_EQ(a.face_cluster, b.face_cluster);
+}
+
+TEST(PlanarClusters, RealScansKeepTheBoundsAndCoverAllFaces) {
+  const auto root = shared_datasets();
+  if (!root) {
+    GTEST_SKIP() << "shared datasets folder not found (set PLINTH_DATASETS)";
+  }
+  for (const char* file : {"ycb/025_mug.ply", "objects/duck.obj", "psb/fish0.off"}) {
+    SCOPED_TRACE(file);
+    LoadOptions lo;
+    // PSB models and the duck have no metric units: give them a 0.3 m longest side
+    lo.longest_side = std::string(file).rfind("ycb", 0) == 0 ? 0.0 : 0.3;
+    const Model m = load_model((*root / file).string(), lo);
+    const PlanarClusters c = cluster(m.mesh);
+    ASSERT_EQ(c.face_cluster.size(), size_t(m.mesh.F.rows()));
+    EXPECT_EQ(*std::min_element(c.face_cluster.begin(), c.face_cluster.end()), 0);
+    EXPECT_EQ(*std::max_element(c.face_cluster.begin(), c.face_cluster.end()), c.num_clusters - 1);
+    double slab, angle;
+    worst_cluster(m.mesh, c, slab, angle);
+    EXPECT_LE(slab, 0.005 + 1e-12);
+    EXPECT_LE(angle, PlanarClusterOptions{}.max_angle + 1e-12);
+    EXPECT_LT(c.num_clusters, m.mesh.F.rows() / 4);
+  }
+}
+
+}  // namespace
+}  // namespace plinth
