@@ -3,9 +3,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <queue>
+#include <unordered_map>
 
 namespace plinth {
 namespace {
@@ -22,8 +24,47 @@ struct Cluster {
   double radius = 0;      // |p - centroid| <= radius over the vertices
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // face normals lie within `half` of axis
   double half = -1;                                 // < 0: no face with a normal yet
+  // a few of the cluster's own vertices and face normals, the extreme ones: the spread and
+  // angle over them bound the merged values from below, so a hopeless merge is refused in O(1)
+  std::array<Eigen::Vector3d, 8> support;
+  int n_support = 0;
+  std::array<Eigen::Vector3d, 4> normals;
+  int n_normals = 0;
   std::vector<int32_t> faces;
 };
+
+// keep the points of `pts` extreme along n and along three directions in the plane
+void select_support(const Eigen::Vector3d* pts, int n, const Eigen::Vector3d& normal,
+                    std::array<Eigen::Vector3d, 8>& out, int& n_out) {
+  const Eigen::Vector3d u = normal.unitOrthogonal();
+  const Eigen::Vector3d w = normal.cross(u);
+  const Eigen::Vector3d dirs[4] = {normal, u, w, (u + w).normalized()};
+  n_out = 0;
+  for (const Eigen::Vector3d& d : dirs) {
+    int lo = 0, hi = 0;
+    for (int i = 1; i < n; ++i) {
+      lo = pts[i].dot(d) < pts[lo].dot(d) ? i : lo;
+      hi = pts[i].dot(d) > pts[hi].dot(d) ? i : hi;
+    }
+    out[size_t(n_out++)] = pts[lo];
+    out[size_t(n_out++)] = pts[hi];
+  }
+}
+
+// keep the face normals farthest from n
+void select_normals(const Eigen::Vector3d* ns, int n, const Eigen::Vector3d& normal,
+                    std::array<Eigen::Vector3d, 4>& out, int& n_out) {
+  std::array<int, 8> order;
+  for (int i = 0; i < n; ++i) {
+    order[size_t(i)] = i;
+  }
+  std::sort(order.begin(), order.begin() + n,
+            [&](int a, int b) { return ns[a].dot(normal) < ns[b].dot(normal); });
+  n_out = std::min(n, 4);
+  for (int i = 0; i < n_out; ++i) {
+    out[size_t(i)] = ns[order[size_t(i)]];
+  }
+}
 
 // the fitted plane of some moments
 struct Fit {
@@ -108,6 +149,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
                                const PlanarClusterOptions& options) {
   const int32_t nf = static_cast<int32_t>(F.rows());
   const double inv_t2 = 1.0 / (options.thickness * options.thickness);
+  const double cos_max_angle = std::cos(options.max_angle);
   PlanarClusters out;
 
   // work about the bounding-box centre, so the moments keep their precision
@@ -144,6 +186,12 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       // no plane of its own: bound the slab by the radius
       c.lo = -c.radius;
       c.hi = c.radius;
+    }
+    const Eigen::Vector3d corners[3] = {a, b, d};
+    select_support(corners, 3, c.normal, c.support, c.n_support);
+    if (area > 0) {
+      c.normals[0] = c.normal;
+      c.n_normals = 1;
     }
     c.faces = {f};
     parent[size_t(f)] = f;
@@ -190,25 +238,75 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     }
   };
 
+  // refused pairs, with both clusters' versions then: the same pair is met again through each
+  // dual edge of a shared border, and need not be fitted again until one side has grown
+  std::vector<uint32_t> version(size_t(nf), 0);
+  std::unordered_map<uint64_t, uint64_t> refused;
+  auto pair_key = [](int32_t lo, int32_t hi) {
+    return (uint64_t(uint32_t(lo)) << 32) | uint32_t(hi);
+  };
+  auto versions = [&](int32_t lo, int32_t hi) {
+    return (uint64_t(version[size_t(lo)]) << 32) | version[size_t(hi)];
+  };
+
   // merge cheapest first, re-keying stale entries
   while (!queue.empty()) {
     const Entry e = queue.top();
     queue.pop();
+    ++out.queue_pops;
     const int32_t a = find(e.a);
     const int32_t b = find(e.b);
     if (a == b) {
       continue;
     }
-    Cluster& A = clusters[size_t(std::min(a, b))];
-    Cluster& B = clusters[size_t(std::max(a, b))];
+    const int32_t lo_id = std::min(a, b);
+    const int32_t hi_id = std::max(a, b);
+    const auto seen = refused.find(pair_key(lo_id, hi_id));
+    if (seen != refused.end() && seen->second == versions(lo_id, hi_id)) {
+      continue;
+    }
+    auto refuse = [&] { refused[pair_key(lo_id, hi_id)] = versions(lo_id, hi_id); };
+    Cluster& A = clusters[size_t(lo_id)];
+    Cluster& B = clusters[size_t(hi_id)];
+
     const Fit m = merged_fit(A, B);
-    if (m.cost > e.cost * (1 + 1e-12) + 1e-300) {
+    ++out.fits;
+    // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
+    // (every other entry's true cost is at least its key, so this one is still the cheapest)
+    if (m.cost > e.cost && !queue.empty() && m.cost > queue.top().cost) {
       queue.push({m.cost, std::min(a, b), std::max(a, b)});
       continue;
     }
 
     // refuse at once when the spread is surely too wide: spread >= 2 standard deviations
     if (2.0 * std::sqrt(m.variance) > options.thickness) {
+      refuse();
+      continue;
+    }
+
+    // lower bounds from the clusters' own extreme vertices and normals: refuse in O(1)
+    std::array<Eigen::Vector3d, 16> pts;
+    std::array<Eigen::Vector3d, 8> nrm;
+    int n_pts = 0, n_nrm = 0;
+    for (const Cluster* X : {&A, &B}) {
+      for (int i = 0; i < X->n_support; ++i) {
+        pts[size_t(n_pts++)] = X->support[size_t(i)];
+      }
+      for (int i = 0; i < X->n_normals; ++i) {
+        nrm[size_t(n_nrm++)] = X->normals[size_t(i)];
+      }
+    }
+    double lb_lo = 0, lb_hi = 0, lb_cos = 1;
+    for (int i = 0; i < n_pts; ++i) {
+      const double h = m.normal.dot(pts[size_t(i)] - m.centroid);
+      lb_lo = i ? std::min(lb_lo, h) : h;
+      lb_hi = i ? std::max(lb_hi, h) : h;
+    }
+    for (int i = 0; i < n_nrm; ++i) {
+      lb_cos = std::min(lb_cos, m.normal.dot(nrm[size_t(i)]));
+    }
+    if (lb_hi - lb_lo > options.thickness || lb_cos < cos_max_angle) {
+      refuse();
       continue;
     }
 
@@ -237,6 +335,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       scan(A, m.normal, m.centroid, e_lo, e_hi, e_radius, e_angle);
       scan(B, m.normal, m.centroid, e_lo, e_hi, e_radius, e_angle);
       if (e_hi - e_lo > options.thickness || e_angle > options.max_angle) {
+        refuse();
         continue;
       }
       lo = e_lo;
@@ -247,6 +346,8 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     }
 
     // merge the higher-numbered cluster into the lower
+    select_support(pts.data(), n_pts, m.normal, A.support, A.n_support);
+    select_normals(nrm.data(), n_nrm, m.normal, A.normals, A.n_normals);
     A.area += B.area;
     A.m1 += B.m1;
     A.m2 += B.m2;
@@ -264,7 +365,8 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     A.faces.insert(A.faces.end(), B.faces.begin(), B.faces.end());
     B.faces.clear();
     B.faces.shrink_to_fit();
-    parent[size_t(std::max(a, b))] = std::min(a, b);
+    parent[size_t(hi_id)] = lo_id;
+    ++version[size_t(lo_id)];
     ++out.merges;
   }
 

@@ -23,6 +23,8 @@ struct PlanarClusters {
   int32_t num_clusters = 0;
   int64_t merges = 0;        ///< merges made
   int64_t exact_checks = 0;  ///< merge tests the O(1) bounds could not decide (member scans)
+  int64_t queue_pops = 0;    ///< queue entries taken (merges, refusals, re-keys, dead entries)
+  int64_t fits = 0;          ///< plane fits of candidate merges (a 3x3 eigen problem each)
 };
 
 /// Greedy bottom-up planar clustering over the dual graph (Garland, Willmott and Heckbert's
