@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/model_summary.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -112,6 +113,74 @@ std::string model_text(const Model& m) {
         << " triangles cut at depth jumps or long edges\n";
   }
   out << "repairs      " << repairs_text(m.repairs) << "\n";
+  return out.str();
+}
+
+nlohmann::json clusters_json(const Model& m, const ClusteredModel& c) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Cluster& k : c.clusters) {
+    nlohmann::json neighbors = nlohmann::json::array();
+    for (const ClusterNeighbor& n : k.neighbors) {
+      neighbors.push_back(n.cluster);
+    }
+    list.push_back({{"id", k.id},
+                    {"area", k.area},
+                    {"normal", vec(k.n_M)},
+                    {"cog", vec(k.p_MC)},
+                    {"convexity", convexity_name(k.convexity)},
+                    {"table_leg", k.table_leg},
+                    {"parts", k.parts},
+                    {"triangles", k.faces.size()},
+                    {"neighbors", neighbors},
+                    {"holes", k.holes}});
+  }
+
+  // each file face takes the cluster of its first triangle; faces repair dropped stay -1
+  std::vector<int32_t> file_cluster(size_t(m.mesh.file_faces), -1);
+  for (size_t t = 0; t < c.face_cluster.size(); ++t) {
+    int32_t& slot = file_cluster[size_t(m.mesh.face_source[t])];
+    if (slot < 0) {
+      slot = c.face_cluster[t];
+    }
+  }
+  return {{"model", m.source},
+          {"triangles", m.stats.triangles},
+          {"time_s", c.time_s},
+          {"clusters", list},
+          {"face_cluster", file_cluster}};
+}
+
+std::string clusters_text(const Model& m, const ClusteredModel& c) {
+  std::ostringstream out;
+  int convex = 0, concave = 0, legs = 0;
+  for (const Cluster& k : c.clusters) {
+    convex += k.convexity == Convexity::kConvex;
+    concave += k.convexity == Convexity::kConcave;
+    legs += k.table_leg;
+  }
+  out << "model        " << m.source << " (" << m.stats.triangles << " triangles)\n";
+  out << "clusters     " << c.clusters.size() << " (" << convex << " convex, " << concave
+      << " concave, " << int(c.clusters.size()) - convex - concave << " not classified; " << legs
+      << " table-leg clusters from " << c.planar_clusters << " planar ones)\n";
+  out << "time         " << fmt("%.2f", c.time_s * 1e3)
+      << " ms (adjacency, clustering, parameters)\n";
+
+  // the largest clusters by area
+  std::vector<const Cluster*> by_area;
+  for (const Cluster& k : c.clusters) {
+    by_area.push_back(&k);
+  }
+  std::sort(by_area.begin(), by_area.end(),
+            [](const Cluster* a, const Cluster* b) { return a->area > b->area; });
+  out << "largest      id      area m2  normal                       convexity      parts holes\n";
+  for (size_t i = 0; i < std::min<size_t>(8, by_area.size()); ++i) {
+    const Cluster& k = *by_area[i];
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "             %-6d %9.4g  [%6.3f, %6.3f, %6.3f]   %-14s %5d %5d\n", k.id, k.area,
+                  k.n_M.x(), k.n_M.y(), k.n_M.z(), convexity_name(k.convexity), k.parts, k.holes);
+    out << line;
+  }
   return out.str();
 }
 

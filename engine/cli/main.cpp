@@ -9,6 +9,7 @@
 
 #include "datasets/generated/generated_models.h"
 #include "engine/cli/demo.h"
+#include "engine/clusters.h"
 #include "engine/datasets_path.h"
 #include "engine/error.h"
 #include "engine/model.h"
@@ -46,6 +47,23 @@ void add_load_options(CLI::App* cmd, plinth::LoadOptions& o) {
       ->capture_default_str();
 }
 
+// write `text` to `path` through a temporary beside it: never a half-written file
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << text;
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw plinth::InputError(path, "cannot write this file");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw plinth::InputError(path, "cannot write this file");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,6 +90,26 @@ int main(int argc, char** argv) {
       ->excludes(json_flag);
   add_load_options(info, load);
 
+  // plinth cluster
+  plinth::ClusterOptions cluster_options;
+  double max_angle_deg = 30.0;
+  std::string cluster_json;
+  auto* cluster = app.add_subcommand(
+      "cluster", "Cluster a model into planar regions with convexity and table-leg clusters");
+  cluster->add_option("MODEL", model_path, "Model file or gen:NAME")->required();
+  cluster
+      ->add_option("--thickness", cluster_options.planar.thickness,
+                   "Largest slab of a cluster along its normal, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cluster
+      ->add_option("--max-angle", max_angle_deg,
+                   "Largest angle between a face and its cluster's normal, degrees")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
+  cluster->add_option("--json", cluster_json, "Write the clusters as JSON to this file");
+  add_load_options(cluster, load);
+
   // plinth models
   auto* models = app.add_subcommand("models", "List the generated models and their parameters");
 
@@ -96,20 +134,18 @@ int main(int argc, char** argv) {
         std::cout << plinth::model_text(model);
       }
       if (!json_file.empty()) {
-        // write beside, then rename: never a half-written file
-        const std::string tmp = json_file + ".tmp";
-        {
-          std::ofstream f(tmp);
-          f << j.dump(2) << "\n";
-          if (!f) {
-            throw plinth::InputError(json_file, "cannot write the JSON file");
-          }
-        }
-        if (std::rename(tmp.c_str(), json_file.c_str()) != 0) {
-          std::remove(tmp.c_str());
-          throw plinth::InputError(json_file, "cannot write the JSON file");
-        }
+        write_file_atomically(json_file, j.dump(2) + "\n");
       }
+      return 0;
+    }
+    if (cluster->parsed()) {
+      cluster_options.planar.max_angle = max_angle_deg * 3.14159265358979323846 / 180.0;
+      const plinth::Model model = plinth::load_model(model_path, load);
+      const plinth::ClusteredModel clusters = plinth::cluster_model(model.mesh, cluster_options);
+      if (!cluster_json.empty()) {
+        write_file_atomically(cluster_json, plinth::clusters_json(model, clusters).dump() + "\n");
+      }
+      std::cout << plinth::clusters_text(model, clusters);
       return 0;
     }
     if (models->parsed()) {

@@ -113,6 +113,46 @@ TEST(Cli, UsageErrorsExitTwoAndHelpExitsZero) {
   EXPECT_THAT(unknown.err, HasSubstr("gen:sphere: unknown generated model"));
 }
 
+TEST(Cli, ClusterJsonInTheDocumentedFormat) {
+  // a cube whose seventh file face repeats a vertex: repair drops it, face_cluster says -1
+  const std::string off =
+      "OFF\n8 7 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+      "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n3 0 0 1\n4 3 0 4 7\n";
+  const std::string model = test::write_file("cube.off", off);
+  const std::string json_path = (test::temp_dir() / "clusters.json").string();
+  const CliRun r = plinth("cluster " + model + " --json " + json_path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("6 convex"));
+  std::ifstream f(json_path);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["model"], model);
+  EXPECT_EQ(j["triangles"], 12);
+  EXPECT_GE(j["time_s"].get<double>(), 0.0);
+  ASSERT_EQ(j["clusters"].size(), 6u);
+  for (const auto& k : j["clusters"]) {
+    for (const char* key : {"id", "area", "normal", "cog", "convexity", "table_leg", "parts",
+                            "triangles", "neighbors", "holes"}) {
+      EXPECT_TRUE(k.contains(key)) << key;
+    }
+    EXPECT_EQ(k["convexity"], "CONVEX");
+    EXPECT_EQ(k["triangles"], 2);
+    EXPECT_EQ(k["neighbors"].size(), 4u);
+  }
+  const auto fc = j["face_cluster"].get<std::vector<int>>();
+  ASSERT_EQ(fc.size(), 7u);
+  EXPECT_EQ(fc[5], -1);
+  // the two opposite faces (bottom, top) are different clusters
+  EXPECT_NE(fc[0], fc[1]);
+}
+
+TEST(Cli, ClusterOptionsAndBadInput) {
+  EXPECT_EQ(plinth("cluster gen:cylinder --thickness 0.0001 --max-angle 5").code, 0);
+  EXPECT_EQ(plinth("cluster gen:cylinder --max-angle 200").code, 2);
+  const CliRun bad = plinth("cluster " + std::string(PLINTH_TEST_DATA) + "/bad/empty.off");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("empty file"));
+}
+
 TEST(Cli, ModelsListsEveryGenerator) {
   const CliRun r = plinth("models");
   ASSERT_EQ(r.code, 0);

@@ -1,0 +1,345 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/clusters.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+
+#include "kernels/face_adjacency.h"
+
+namespace plinth {
+namespace {
+
+// area-weighted plane of a set of triangles: outward normal and the centroid (on the plane)
+void fit_plane(const Mesh& mesh, const std::vector<int32_t>& faces, double& area,
+               Eigen::Vector3d& normal, Eigen::Vector3d& centroid) {
+  area = 0;
+  Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();
+  const Eigen::Vector3d o = mesh.V.row(mesh.F(faces[0], 0)).transpose();
+  for (int32_t f : faces) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)).transpose() - o;
+    const Eigen::Vector3d b = mesh.V.row(mesh.F(f, 1)).transpose() - o;
+    const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2)).transpose() - o;
+    const Eigen::Vector3d cross = (b - a).cross(c - a);
+    const double A = 0.5 * cross.norm();
+    const Eigen::Vector3d s = a + b + c;
+    area += A;
+    m1 += A * s / 3.0;
+    m2 +=
+        A / 12.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+    ns += 0.5 * cross;
+  }
+  if (area <= 0) {
+    normal = ns.norm() > 0 ? Eigen::Vector3d(ns.normalized()) : Eigen::Vector3d::UnitZ();
+    centroid = o;
+    return;
+  }
+  const Eigen::Vector3d c = m1 / area;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(m2 / area - c * c.transpose());
+  normal = eig.eigenvectors().col(0).normalized();
+  if (normal.dot(ns) < 0) {
+    normal = -normal;
+  }
+  centroid = o + c;
+}
+
+Eigen::Vector3d face_centroid(const Mesh& m, int32_t f) {
+  return (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))).transpose() / 3.0;
+}
+
+// +1 convex, -1 concave, 0 undecided, for the lines p_f + t n_i and p_g + s n_j
+int edge_convexity(const Eigen::Vector3d& p_f, const Eigen::Vector3d& n_i,
+                   const Eigen::Vector3d& p_g, const Eigen::Vector3d& n_j) {
+  // least squares t n_i - s n_j = p_g - p_f, in the plane of the two normals
+  const Eigen::Vector3d d = p_g - p_f;
+  const double c = n_i.dot(n_j);
+  const double det = 1.0 - c * c;
+  if (det <= 1e-12) {
+    return 0;
+  }
+  const double t = (n_i.dot(d) - c * n_j.dot(d)) / det;
+  const double s = (c * n_i.dot(d) - n_j.dot(d)) / det;
+  if (t < 0 && s < 0) {
+    return 1;
+  }
+  if (t > 0 && s > 0) {
+    return -1;
+  }
+  return 0;
+}
+
+// boundary loops of one cluster: signed areas about its normal (outer loops positive)
+std::vector<double> boundary_loop_areas(const Mesh& mesh, const FaceAdjacency& adj,
+                                        const std::vector<int32_t>& face_cluster,
+                                        const std::vector<int32_t>& faces,
+                                        const Eigen::Vector3d& n) {
+  // half-edges of the cluster's faces whose edge has no other face in the cluster
+  std::unordered_multimap<int32_t, int32_t> from;  // start vertex -> end vertex
+  const int32_t id = face_cluster[size_t(faces[0])];
+  for (int32_t f : faces) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t e = adj.face_edges[size_t(3 * f + k)];
+      bool inner = false;
+      for (int64_t q = adj.edge_face_offsets[size_t(e)]; q < adj.edge_face_offsets[size_t(e) + 1];
+           ++q) {
+        const int32_t g = adj.edge_faces[size_t(q)];
+        inner = inner || (g != f && face_cluster[size_t(g)] == id);
+      }
+      if (!inner) {
+        from.emplace(mesh.F(f, k), mesh.F(f, (k + 1) % 3));
+      }
+    }
+  }
+
+  // chain them into loops and measure each
+  std::vector<double> areas;
+  while (!from.empty()) {
+    auto it = from.begin();
+    const int32_t start = it->first;
+    int32_t v = it->second;
+    from.erase(it);
+    const Eigen::Vector3d p0 = mesh.V.row(start).transpose();
+    Eigen::Vector3d twice =
+        (mesh.V.row(start).transpose() - p0).cross(mesh.V.row(v).transpose() - p0);
+    int32_t prev = start;
+    while (v != start) {
+      auto next = from.find(v);
+      if (next == from.end()) {
+        break;  // an open chain (non-manifold junk): close it where it ends
+      }
+      prev = v;
+      v = next->second;
+      from.erase(next);
+      twice += (mesh.V.row(prev).transpose() - p0).cross(mesh.V.row(v).transpose() - p0);
+    }
+    areas.push_back(0.5 * twice.dot(n));
+  }
+  return areas;
+}
+
+struct PairStats {
+  double length = 0;
+  double convex = 0;
+  double concave = 0;
+};
+
+}  // namespace
+
+const char* convexity_name(Convexity c) {
+  switch (c) {
+    case Convexity::kConvex:
+      return "CONVEX";
+    case Convexity::kConcave:
+      return "CONCAVE";
+    case Convexity::kNotClassified:
+      return "NOTCLASSIFIED";
+  }
+  return "NOTCLASSIFIED";
+}
+
+ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  ClusteredModel out;
+  const FaceAdjacency adj = face_adjacency(mesh.F, mesh.V.rows());
+  const PlanarClusters pc = planar_clusters(mesh.V, mesh.F, adj, options.planar);
+  out.planar_clusters = pc.num_clusters;
+
+  // members and fitted plane of each planar cluster
+  std::vector<Cluster> planar(size_t(pc.num_clusters));
+  for (int32_t f = 0; f < mesh.F.rows(); ++f) {
+    planar[size_t(pc.face_cluster[size_t(f)])].faces.push_back(f);
+  }
+  for (int32_t c = 0; c < pc.num_clusters; ++c) {
+    Cluster& k = planar[size_t(c)];
+    k.id = c;
+    fit_plane(mesh, k.faces, k.area, k.n_M, k.p_MC);
+  }
+
+  // shared boundary lengths and per-edge convexity between neighbouring clusters
+  std::map<std::pair<int32_t, int32_t>, PairStats> pairs;  // (i, j) both ways
+  for (size_t e = 0; e < adj.num_edges(); ++e) {
+    const auto [u, v] = adj.edge_vertices[e];
+    const double length = (mesh.V.row(u) - mesh.V.row(v)).norm();
+    const int64_t lo = adj.edge_face_offsets[e], hi = adj.edge_face_offsets[e + 1];
+    for (int64_t q = lo; q < hi; ++q) {
+      for (int64_t r = lo; r < hi; ++r) {
+        const int32_t f = adj.edge_faces[size_t(q)], g = adj.edge_faces[size_t(r)];
+        const int32_t i = pc.face_cluster[size_t(f)], j = pc.face_cluster[size_t(g)];
+        if (i == j) {
+          continue;
+        }
+        PairStats& s = pairs[{i, j}];
+        s.length += length;
+        const Cluster& ci = planar[size_t(i)];
+        const Cluster& cj = planar[size_t(j)];
+        const int sign =
+            edge_convexity(face_centroid(mesh, f), ci.n_M, face_centroid(mesh, g), cj.n_M);
+        if (sign > 0) {
+          s.convex += length;
+        } else if (sign < 0) {
+          s.concave += length;
+        }
+      }
+    }
+  }
+
+  // neighbours, and convexity from the neighbours that are not flat
+  const double cos_flat = std::cos(options.flat_angle);
+  std::vector<int> n_convex(planar.size(), 0), n_concave(planar.size(), 0);
+  for (const auto& [key, s] : pairs) {
+    Cluster& ci = planar[size_t(key.first)];
+    ci.neighbors.push_back({key.second, s.length});
+    if (ci.n_M.dot(planar[size_t(key.second)].n_M) > cos_flat) {
+      continue;
+    }
+    if (s.convex > s.concave) {
+      ++n_convex[size_t(key.first)];
+    } else if (s.concave > s.convex) {
+      ++n_concave[size_t(key.first)];
+    } else {
+      ++n_convex[size_t(key.first)];
+      ++n_concave[size_t(key.first)];
+    }
+  }
+  for (size_t c = 0; c < planar.size(); ++c) {
+    Cluster& k = planar[c];
+    k.convexity = n_convex[c] > 0 && n_concave[c] == 0   ? Convexity::kConvex
+                  : n_concave[c] > 0 && n_convex[c] == 0 ? Convexity::kConcave
+                                                         : Convexity::kNotClassified;
+    // holes: boundary loops running against the normal
+    const std::vector<double> loops =
+        boundary_loop_areas(mesh, adj, pc.face_cluster, k.faces, k.n_M);
+    k.holes = int32_t(std::count_if(loops.begin(), loops.end(), [](double a) { return a < 0; }));
+  }
+
+  // table legs: CONVEX non-neighbours on a common plane, found through buckets of quantised
+  // normals (cell 0.25) and plane offsets (cell wide enough that no qualifying pair is missed)
+  std::vector<int32_t> group(planar.size());
+  std::iota(group.begin(), group.end(), 0);
+  auto find = [&](int32_t x) {
+    while (group[size_t(x)] != x) {
+      group[size_t(x)] = group[size_t(group[size_t(x)])];
+      x = group[size_t(x)];
+    }
+    return x;
+  };
+  {
+    const Eigen::Vector3d centre =
+        0.5 * (mesh.V.colwise().minCoeff() + mesh.V.colwise().maxCoeff()).transpose();
+    const double radius = 0.5 * (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).norm();
+    // |d_i - d_j| <= |(p_i - p_j)·n_i| + |n_i - n_j| |p_j - centre| with |n_i - n_j|² = 2 m_ij
+    const double offset_cell =
+        options.leg_offset + std::sqrt(2.0 * options.leg_normal) * radius + 1e-12;
+    const double normal_cell = 0.25;
+    std::unordered_map<uint64_t, std::vector<int32_t>> buckets;
+    auto key = [](int64_t x, int64_t y, int64_t z, int64_t d) {
+      return (uint64_t(x & 0xff) << 24) | (uint64_t(y & 0xff) << 16) | (uint64_t(z & 0xff) << 8) |
+             uint64_t(d & 0xff);
+    };
+    auto cell = [&](const Cluster& k, int64_t c[4]) {
+      for (int a = 0; a < 3; ++a) {
+        c[a] = int64_t(std::floor(k.n_M[a] / normal_cell));
+      }
+      c[3] = int64_t(std::floor(k.n_M.dot(k.p_MC - centre) / offset_cell));
+    };
+    std::vector<int32_t> convex;
+    for (const Cluster& k : planar) {
+      if (k.convexity == Convexity::kConvex) {
+        int64_t c[4];
+        cell(k, c);
+        buckets[key(c[0], c[1], c[2], c[3])].push_back(k.id);
+        convex.push_back(k.id);
+      }
+    }
+    // |n_i - n_j| <= sqrt(2 * 0.05) < 0.32: neighbouring normal cells hold every candidate
+    const int reach = int(std::ceil(std::sqrt(2.0 * options.leg_normal) / normal_cell));
+    for (int32_t i : convex) {
+      const Cluster& ci = planar[size_t(i)];
+      int64_t c[4];
+      cell(ci, c);
+      for (int64_t dx = -reach; dx <= reach; ++dx) {
+        for (int64_t dy = -reach; dy <= reach; ++dy) {
+          for (int64_t dz = -reach; dz <= reach; ++dz) {
+            for (int64_t dd = -1; dd <= 1; ++dd) {
+              auto it = buckets.find(key(c[0] + dx, c[1] + dy, c[2] + dz, c[3] + dd));
+              if (it == buckets.end()) {
+                continue;
+              }
+              for (int32_t j : it->second) {
+                const Cluster& cj = planar[size_t(j)];
+                if (j <= i || 1.0 - ci.n_M.dot(cj.n_M) >= options.leg_normal ||
+                    std::abs((ci.p_MC - cj.p_MC).dot(ci.n_M)) >= options.leg_offset ||
+                    std::abs((cj.p_MC - ci.p_MC).dot(cj.n_M)) >= options.leg_offset) {
+                  continue;
+                }
+                const bool neighbours =
+                    std::any_of(ci.neighbors.begin(), ci.neighbors.end(),
+                                [&](const ClusterNeighbor& n) { return n.cluster == j; });
+                if (!neighbours) {
+                  group[size_t(find(j))] = find(i);
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+
+  // the final clusters: each group of planar clusters becomes one, numbered by lowest face
+  std::vector<int32_t> final_id(planar.size(), -1);
+  for (const Cluster& k : planar) {  // planar ids are already ordered by lowest face
+    const int32_t g = find(k.id);
+    if (final_id[size_t(g)] < 0) {
+      final_id[size_t(g)] = int32_t(out.clusters.size());
+      out.clusters.emplace_back();
+      out.clusters.back().id = final_id[size_t(g)];
+      out.clusters.back().parts = 0;
+    }
+    Cluster& m = out.clusters[size_t(final_id[size_t(g)])];
+    m.faces.insert(m.faces.end(), k.faces.begin(), k.faces.end());
+    m.parts += 1;
+    m.holes += k.holes;
+    m.convexity = k.convexity;
+    m.n_M = m.parts == 1 ? k.n_M : Eigen::Vector3d(m.n_M * m.area + k.n_M * k.area);
+    m.p_MC = m.parts == 1 ? k.p_MC : Eigen::Vector3d(m.p_MC * m.area + k.p_MC * k.area);
+    m.area += k.area;
+    if (m.parts > 1) {
+      m.n_M.normalize();
+      m.p_MC /= m.area;
+    }
+  }
+  for (const Cluster& k : planar) {
+    final_id[size_t(k.id)] = final_id[size_t(find(k.id))];
+  }
+  for (Cluster& m : out.clusters) {
+    std::sort(m.faces.begin(), m.faces.end());
+    m.table_leg = m.parts > 1;
+  }
+
+  // neighbours of the final clusters, shared lengths summed
+  std::map<std::pair<int32_t, int32_t>, double> shared;
+  for (const auto& [key, s] : pairs) {
+    const int32_t i = final_id[size_t(key.first)], j = final_id[size_t(key.second)];
+    if (i != j) {
+      shared[{i, j}] += s.length;
+    }
+  }
+  for (const auto& [key, length] : shared) {
+    out.clusters[size_t(key.first)].neighbors.push_back({key.second, length});
+  }
+  out.face_cluster.resize(size_t(mesh.F.rows()));
+  for (int32_t f = 0; f < mesh.F.rows(); ++f) {
+    out.face_cluster[size_t(f)] = final_id[size_t(pc.face_cluster[size_t(f)])];
+  }
+  out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace plinth

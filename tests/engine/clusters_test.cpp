@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/clusters.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "engine/datasets_path.h"
+#include "engine/model.h"
+
+namespace plinth {
+namespace {
+
+// the cluster holding every face whose vertices all satisfy `where`, or -1 if they are split
+int32_t cluster_of(const Mesh& m, const ClusteredModel& c,
+                   const std::function<bool(const Eigen::Vector3d&)>& where) {
+  int32_t id = -2;
+  for (int32_t f = 0; f < m.F.rows(); ++f) {
+    bool in = true;
+    for (int k = 0; k < 3; ++k) {
+      in = in && where(m.V.row(m.F(f, k)).transpose());
+    }
+    if (in) {
+      const int32_t cf = c.face_cluster[size_t(f)];
+      id = id == -2 ? cf : (id == cf ? id : -1);
+    }
+  }
+  return id;
+}
+
+TEST(Clusters, CubeHasSixConvexClustersWithFourNeighbours) {
+  const Model m = load_model("gen:cube");
+  const ClusteredModel c = cluster_model(m.mesh);
+  ASSERT_EQ(c.clusters.size(), 6u);
+  for (const Cluster& k : c.clusters) {
+    EXPECT_EQ(k.convexity, Convexity::kConvex) << k.id;
+    ASSERT_EQ(k.neighbors.size(), 4u);
+    for (const ClusterNeighbor& n : k.neighbors) {
+      EXPECT_NEAR(n.shared_length, 0.1, 1e-12);
+    }
+    EXPECT_NEAR(k.area, 0.01, 1e-12);
+    EXPECT_FALSE(k.table_leg);
+    EXPECT_EQ(k.holes, 0);
+    // the CoG is the face centre: on the cube's surface, half a side from its centre
+    EXPECT_NEAR((k.p_MC - Eigen::Vector3d(0, 0, 0.05)).norm(), 0.05, 1e-12);
+    EXPECT_NEAR(k.n_M.dot(k.p_MC - Eigen::Vector3d(0, 0, 0.05)), 0.05, 1e-12);
+  }
+}
+
+TEST(Clusters, OpenTrayInnerBottomIsConcave) {
+  const Model m = load_model("gen:open_tray");
+  const ClusteredModel c = cluster_model(m.mesh);
+  // the floor's top face lies at z = wall = 0.01, inside the walls
+  const int32_t floor = cluster_of(m.mesh, c, [](const Eigen::Vector3d& p) {
+    return std::abs(p.z() - 0.01) < 1e-12 && std::abs(p.x()) < 0.14 + 1e-9 &&
+           std::abs(p.y()) < 0.09 + 1e-9;
+  });
+  ASSERT_GE(floor, 0);
+  EXPECT_EQ(c.clusters[size_t(floor)].convexity, Convexity::kConcave);
+  EXPECT_GT(c.clusters[size_t(floor)].n_M.z(), 0.999);
+  // the outer bottom is convex
+  const int32_t bottom = cluster_of(m.mesh, c, [](const Eigen::Vector3d& p) { return p.z() == 0; });
+  ASSERT_GE(bottom, 0);
+  EXPECT_EQ(c.clusters[size_t(bottom)].convexity, Convexity::kConvex);
+}
+
+TEST(Clusters, CylinderCapsAreConvex) {
+  const Model m = load_model("gen:cylinder");
+  const ClusteredModel c = cluster_model(m.mesh);
+  for (double z : {0.0, 0.1}) {
+    const int32_t cap = cluster_of(m.mesh, c, [z](const Eigen::Vector3d& p) { return p.z() == z; });
+    ASSERT_GE(cap, 0);
+    EXPECT_EQ(c.clusters[size_t(cap)].convexity, Convexity::kConvex);
+    EXPECT_NEAR(std::abs(c.clusters[size_t(cap)].n_M.z()), 1.0, 1e-12);
+  }
+}
+
+TEST(Clusters, FourSolesFormOneTableLegCluster) {
+  for (const char* spec : {"gen:table", "gen:four_legged"}) {
+    SCOPED_TRACE(spec);
+    const Model m = load_model(spec);
+    const ClusteredModel c = cluster_model(m.mesh);
+    const int32_t soles =
+        cluster_of(m.mesh, c, [](const Eigen::Vector3d& p) { return p.z() == 0; });
+    ASSERT_GE(soles, 0) << "the soles are not one cluster";
+    const Cluster& k = c.clusters[size_t(soles)];
+    EXPECT_TRUE(k.table_leg);
+    EXPECT_EQ(k.parts, 4);
+    EXPECT_EQ(k.convexity, Convexity::kConvex);
+    EXPECT_NEAR(k.n_M.z(), -1.0, 1e-12);
+    EXPECT_NEAR(k.p_MC.z(), 0.0, 1e-12);
+    EXPECT_NEAR(k.p_MC.y(), 0.0, 1e-12);  // symmetric: the CoG sits between the feet
+    EXPECT_EQ(int64_t(c.clusters.size()), c.planar_clusters - 3);
+  }
+}
+
+TEST(Clusters, TableTopIsNotMergedWithItsUnderside) {
+  // the top (up) and the underside (down) are parallel planes 4 cm apart: no table leg
+  const Model m = load_model("gen:table");
+  const ClusteredModel c = cluster_model(m.mesh);
+  int legs = 0;
+  for (const Cluster& k : c.clusters) {
+    legs += k.table_leg ? 1 : 0;
+  }
+  EXPECT_EQ(legs, 1);
+}
+
+TEST(Clusters, PlateWithAHoleHasOneInnerBoundary) {
+  const Model m = load_model("gen:plate_with_hole");
+  const ClusteredModel c = cluster_model(m.mesh);
+  const int32_t top = cluster_of(m.mesh, c, [](const Eigen::Vector3d& p) { return p.z() == 0.02; });
+  ASSERT_GE(top, 0);
+  EXPECT_EQ(c.clusters[size_t(top)].holes, 1);
+  const int32_t side =
+      cluster_of(m.mesh, c, [](const Eigen::Vector3d& p) { return p.x() == 0.15; });
+  ASSERT_GE(side, 0);
+  EXPECT_EQ(c.clusters[size_t(side)].holes, 0);
+}
+
+TEST(Clusters, SameClustersEveryRun) {
+  const Model m = load_model("gen:mug:segments=64");
+  const ClusteredModel a = cluster_model(m.mesh);
+  const ClusteredModel b = cluster_model(m.mesh);
+  EXPECT_EQ(a.face_cluster, b.face_cluster);
+}
+
+TEST(Clusters, RealModelsCoverAllFaces) {
+  const auto root = shared_datasets();
+  if (!root) {
+    GTEST_SKIP() << "shared datasets folder not found (set PLINTH_DATASETS)";
+  }
+  // the YCB mug, and PSB models with open borders and non-manifold edges
+  std::vector<std::string> files = {(*root / "ycb/025_mug.ply").string()};
+  int psb_open_nonmanifold = 0;
+  for (const auto& e : std::filesystem::directory_iterator(*root / "psb")) {
+    LoadOptions o;
+    o.longest_side = 0.3;
+    const Model m = load_model(e.path().string(), o);
+    if (m.stats.border_edges > 0 && m.stats.nonmanifold_edges > 0 && psb_open_nonmanifold < 3) {
+      files.push_back(e.path().string());
+      ++psb_open_nonmanifold;
+    }
+  }
+  ASSERT_EQ(psb_open_nonmanifold, 3);
+  std::sort(files.begin() + 1, files.end());
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    LoadOptions o;
+    o.longest_side = file.find("/psb/") != std::string::npos ? 0.3 : 0.0;
+    const Model m = load_model(file, o);
+    const ClusteredModel c = cluster_model(m.mesh);
+    std::vector<int64_t> count(c.clusters.size(), 0);
+    for (int32_t id : c.face_cluster) {
+      ASSERT_GE(id, 0);
+      ASSERT_LT(id, int32_t(c.clusters.size()));
+      ++count[size_t(id)];
+    }
+    for (size_t k = 0; k < count.size(); ++k) {
+      EXPECT_EQ(count[k], int64_t(c.clusters[k].faces.size()));
+      EXPECT_GT(count[k], 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace plinth
