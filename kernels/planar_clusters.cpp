@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
 #include <queue>
 #include <unordered_map>
 
@@ -22,8 +21,10 @@ struct Cluster {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   double lo = 0, hi = 0;  // normal·(p - centroid) over the vertices lies in [lo, hi]
   double radius = 0;      // |p - centroid| <= radius over the vertices
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // face normals lie within `half` of axis
-  double half = -1;                                 // < 0: no face with a normal yet
+  // face normals lie within angle h of axis, kept as cos h and sin h (no trigonometry)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double cos_h = 1, sin_h = 0;
+  bool has_normals = false;  // false: no face with a normal yet
   // a few of the cluster's own vertices and face normals, the extreme ones: the spread and
   // angle over them bound the merged values from below, so a hopeless merge is refused in O(1)
   std::array<Eigen::Vector3d, 8> support;
@@ -98,38 +99,46 @@ Fit fit(double area, const Eigen::Vector3d& m1, const Eigen::Matrix3d& m2,
   return f;
 }
 
-double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
+// an angle in [0, pi] as its cosine and sine
+struct Angle {
+  double c = 1, s = 0;
+};
+
+Angle angle_of(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return {a.dot(b), a.cross(b).norm()};
 }
 
-// the smallest cone (by this construction) holding two cones of directions
-void cone_union(const Eigen::Vector3d& a1, double h1, const Eigen::Vector3d& a2, double h2,
-                Eigen::Vector3d& axis, double& half) {
-  if (h1 < 0 || h2 < 0) {
-    axis = h1 < 0 ? a2 : a1;
-    half = h1 < 0 ? h2 : h1;
-    return;
+// a + b, capped at pi
+Angle add(Angle a, Angle b) {
+  const double s = a.s * b.c + a.c * b.s;
+  const double c = a.c * b.c - a.s * b.s;
+  if (s < 0 || (s == 0 && c < 0)) {
+    return {-1, 0};
   }
-  const double d = angle_between(a1, a2);
-  if (d + h2 <= h1) {
-    axis = a1;
-    half = h1;
-    return;
+  return {c, s};
+}
+
+// the larger of two angles
+Angle larger(Angle a, Angle b) { return a.c <= b.c ? a : b; }
+
+// smallest eigenvalue of a symmetric positive semi-definite 3x3 matrix, from below: Newton on
+// the characteristic cubic from 0 rises monotonically to it (the cubic is convex and decreasing
+// left of its smallest root), so every iterate is a lower bound
+double smallest_eigenvalue_lower_bound(const Eigen::Matrix3d& C) {
+  const double t = C.trace();
+  const double q = C(0, 0) * C(1, 1) - C(0, 1) * C(0, 1) + C(0, 0) * C(2, 2) - C(0, 2) * C(0, 2) +
+                   C(1, 1) * C(2, 2) - C(1, 2) * C(1, 2);
+  const double d = C.determinant();
+  double x = 0;
+  for (int i = 0; i < 4; ++i) {
+    const double p = ((-x + t) * x - q) * x + d;  // det(C - x I)
+    const double dp = (-3 * x + 2 * t) * x - q;
+    if (p <= 0 || dp >= 0) {
+      break;  // at (or, numerically, past) the root
+    }
+    x -= p / dp;
   }
-  if (d + h1 <= h2) {
-    axis = a2;
-    half = h2;
-    return;
-  }
-  half = 0.5 * (d + h1 + h2);
-  if (half >= std::numbers::pi || d < 1e-12) {
-    axis = a1;
-    half = std::min(std::numbers::pi, half);
-    return;
-  }
-  // turn a1 towards a2 by (half - h1)
-  const Eigen::Vector3d k = a1.cross(a2).normalized();
-  axis = Eigen::AngleAxisd(half - h1, k) * a1;
+  return std::max(0.0, x);
 }
 
 struct Entry {
@@ -177,7 +186,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       c.normal = cross.normalized();
       c.ns = area * c.normal;
       c.axis = c.normal;
-      c.half = 0;
+      c.has_normals = true;
     }
     c.radius =
         std::max({(a - c.centroid).norm(), (b - c.centroid).norm(), (d - c.centroid).norm()});
@@ -221,7 +230,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
 
   // scan members: the exact slab interval and radius about (n, c), and the largest face angle
   auto scan = [&](const Cluster& X, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double& lo,
-                  double& hi, double& radius, double& max_angle) {
+                  double& hi, double& radius, double& min_cos) {
     for (int32_t f : X.faces) {
       for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3d p = V.row(F(f, k)).transpose() - c;
@@ -233,7 +242,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
       const Eigen::Vector3d cross = (b - a).cross(d - a);
       if (cross.norm() > 0) {
-        max_angle = std::max(max_angle, angle_between(n, cross.normalized()));
+        min_cos = std::min(min_cos, n.dot(cross.normalized()));
       }
     }
   };
@@ -269,6 +278,19 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     Cluster& A = clusters[size_t(lo_id)];
     Cluster& B = clusters[size_t(hi_id)];
 
+    // a stale key is re-keyed with a cheap lower bound of the cost while that exceeds the
+    // queue's top; the full plane fit waits until the entry is really next
+    const double merged_area = A.area + B.area;
+    if (merged_area > 0 && !queue.empty()) {
+      const Eigen::Vector3d c0 = (A.m1 + B.m1) / merged_area;
+      const Eigen::Matrix3d C = (A.m2 + B.m2) / merged_area - c0 * c0.transpose();
+      const double lb = smallest_eigenvalue_lower_bound(C) * merged_area * inv_t2 +
+                        std::max(0.0, merged_area - (A.ns + B.ns).norm());
+      if (lb > e.cost && lb > queue.top().cost) {
+        queue.push({lb, lo_id, hi_id});
+        continue;
+      }
+    }
     const Fit m = merged_fit(A, B);
     ++out.fits;
     // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
@@ -323,26 +345,31 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       radius = std::max(radius, (X->centroid - m.centroid).norm() + X->radius);
       first = false;
     }
-    Eigen::Vector3d axis;
-    double half;
-    cone_union(A.axis, A.half, B.axis, B.half, axis, half);
-    const double angle_bound = half < 0 ? 0 : angle_between(m.normal, axis) + half;
+    // the face normals' cone about the merged normal: each cluster's cone seen from it
+    Angle half;
+    for (const Cluster* X : {&A, &B}) {
+      if (X->has_normals) {
+        half = larger(half, add(angle_of(m.normal, X->axis), {X->cos_h, X->sin_h}));
+      }
+    }
+    const bool has_normals = A.has_normals || B.has_normals;
+    const Eigen::Vector3d axis = m.normal;
+    const Angle angle_bound = half;
 
     // undecided by the bounds: scan the members for the exact values
-    if (hi - lo > options.thickness || angle_bound > options.max_angle) {
+    if (hi - lo > options.thickness || angle_bound.c < cos_max_angle) {
       ++out.exact_checks;
-      double e_lo = 0, e_hi = 0, e_radius = 0, e_angle = 0;
-      scan(A, m.normal, m.centroid, e_lo, e_hi, e_radius, e_angle);
-      scan(B, m.normal, m.centroid, e_lo, e_hi, e_radius, e_angle);
-      if (e_hi - e_lo > options.thickness || e_angle > options.max_angle) {
+      double e_lo = 0, e_hi = 0, e_radius = 0, e_cos = 1;
+      scan(A, m.normal, m.centroid, e_lo, e_hi, e_radius, e_cos);
+      scan(B, m.normal, m.centroid, e_lo, e_hi, e_radius, e_cos);
+      if (e_hi - e_lo > options.thickness || e_cos < cos_max_angle) {
         refuse();
         continue;
       }
       lo = e_lo;
       hi = e_hi;
       radius = e_radius;
-      axis = m.normal;
-      half = half < 0 ? -1 : e_angle;
+      half = {e_cos, std::sqrt(std::max(0.0, 1 - e_cos * e_cos))};
     }
 
     // merge the higher-numbered cluster into the lower
@@ -358,7 +385,9 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     A.hi = hi;
     A.radius = radius;
     A.axis = axis;
-    A.half = half;
+    A.cos_h = half.c;
+    A.sin_h = half.s;
+    A.has_normals = has_normals;
     if (A.faces.size() < B.faces.size()) {
       std::swap(A.faces, B.faces);
     }
