@@ -9,6 +9,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "kernels/convex_hull_2d.h"
 #include "kernels/face_adjacency.h"
 
 namespace plinth {
@@ -318,9 +319,27 @@ ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options) {
   for (const Cluster& k : planar) {
     final_id[size_t(k.id)] = final_id[size_t(find(k.id))];
   }
+  // in-plane frame, hull and bounding rectangle; contact candidates by area
+  double largest = 0;
   for (Cluster& m : out.clusters) {
     std::sort(m.faces.begin(), m.faces.end());
     m.table_leg = m.parts > 1;
+    m.u_M = m.n_M.unitOrthogonal();
+    m.w_M = m.n_M.cross(m.u_M);
+    std::vector<Eigen::Vector2d> projected;
+    projected.reserve(3 * m.faces.size());
+    for (int32_t f : m.faces) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d p = mesh.V.row(mesh.F(f, k)).transpose() - m.p_MC;
+        projected.emplace_back(p.dot(m.u_M), p.dot(m.w_M));
+      }
+    }
+    m.hull = convex_hull_2d(std::move(projected));
+    m.rectangle = min_area_rectangle(m.hull);
+    largest = std::max(largest, m.area);
+  }
+  for (Cluster& m : out.clusters) {
+    m.contact = m.area >= options.min_contact_ratio * largest;
   }
 
   // neighbours of the final clusters, shared lengths summed

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/mesh.h"
+#include "kernels/min_area_rectangle.h"
 #include "kernels/planar_clusters.h"
 
 namespace plinth {
@@ -38,6 +39,18 @@ struct Cluster {
   int32_t parts = 1;                       ///< separated parts (more than 1 for table-leg clusters)
   int32_t holes = 0;                       ///< inner boundary loops
   std::vector<ClusterNeighbor> neighbors;  ///< ascending by id
+  /// Definition 1's Contacting Cluster: large enough to be a contact candidate (area at least
+  /// ClusterOptions::min_contact_ratio of the largest cluster's).
+  bool contact = true;
+  /// In-plane axes: u_M × w_M = n_M. The 2D quantities below are coordinates along them about
+  /// p_MC.
+  Eigen::Vector3d u_M = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d w_M = Eigen::Vector3d::UnitY();
+  /// Convex hull of the cluster's vertices projected onto its plane, counter-clockwise; for a
+  /// table-leg cluster, of all its parts (the support region).
+  std::vector<Eigen::Vector2d> hull;
+  /// Smallest-area rectangle around the hull.
+  Rectangle2d rectangle;
 };
 
 /// Thresholds of the clustering and of the table-leg merge.
@@ -50,6 +63,9 @@ struct ClusterOptions {
   /// Neighbours whose normals differ by less than this angle (radians) are flat, neither
   /// convex nor concave, in the convexity test.
   double flat_angle = 1.0 * 3.14159265358979323846 / 180.0;
+  /// Clusters smaller than this fraction of the largest are not contact candidates (the
+  /// original code: 1/1000).
+  double min_contact_ratio = 1e-3;
 };
 
 /// A mesh's clusters. Frame M is the mesh's own frame.

@@ -132,7 +132,8 @@ nlohmann::json clusters_json(const Model& m, const ClusteredModel& c) {
                     {"parts", k.parts},
                     {"triangles", k.faces.size()},
                     {"neighbors", neighbors},
-                    {"holes", k.holes}});
+                    {"holes", k.holes},
+                    {"contact", k.contact}});
   }
 
   // each file face takes the cluster of its first triangle; faces repair dropped stay -1

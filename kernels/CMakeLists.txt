@@ -1,10 +1,12 @@
 # kernels: hot loops over plain arrays, one algorithm per file; nothing here knows of files,
 # models, sweeps or the command line.
 add_library(plinth_kernels STATIC
+  convex_hull_2d.cpp
   face_adjacency.cpp
   grid_triangulation.cpp
   lzf_decompress.cpp
   mesh_integrals.cpp
+  min_area_rectangle.cpp
   orient_faces.cpp
   planar_clusters.cpp
   polygon_triangulation.cpp

@@ -12,10 +12,12 @@ add_executable(plinth_tests
   engine/read_ply_test.cpp
   engine/repair_test.cpp
   engine/shared_datasets_test.cpp
+  kernels/convex_hull_2d_test.cpp
   kernels/face_adjacency_test.cpp
   kernels/grid_triangulation_test.cpp
   kernels/lzf_decompress_test.cpp
   kernels/mesh_integrals_test.cpp
+  kernels/min_area_rectangle_test.cpp
   kernels/orient_faces_test.cpp
   kernels/planar_clusters_test.cpp
   kernels/polygon_triangulation_test.cpp

@@ -7,6 +7,7 @@
 
 #include "engine/datasets_path.h"
 #include "engine/model.h"
+#include "kernels/convex_hull_2d.h"
 
 namespace plinth {
 namespace {
@@ -92,6 +93,38 @@ TEST(Clusters, FourSolesFormOneTableLegCluster) {
     EXPECT_NEAR(k.p_MC.y(), 0.0, 1e-12);  // symmetric: the CoG sits between the feet
     EXPECT_EQ(int64_t(c.clusters.size()), c.planar_clusters - 3);
   }
+}
+
+TEST(Clusters, SupportRegionOfTheSolesIsTheirJointHull) {
+  // soles at the corners of a 1.2 x 0.8 table, inset 0.05: the hull spans 1.1 x 0.7
+  const Model m = load_model("gen:table");
+  const ClusteredModel c = cluster_model(m.mesh);
+  const int32_t soles = cluster_of(m.mesh, c, [](const Eigen::Vector3d& p) { return p.z() == 0; });
+  ASSERT_GE(soles, 0);
+  const Cluster& k = c.clusters[size_t(soles)];
+  ASSERT_EQ(k.hull.size(), 4u);
+  EXPECT_NEAR(polygon_area(k.hull), 1.1 * 0.7, 1e-12);
+  EXPECT_NEAR(k.rectangle.size.prod(), 1.1 * 0.7, 1e-12);
+  EXPECT_NEAR(std::max(k.rectangle.size.x(), k.rectangle.size.y()), 1.1, 1e-12);
+  EXPECT_TRUE(k.u_M.cross(k.w_M).isApprox(k.n_M, 1e-12));
+  EXPECT_TRUE(k.contact);
+}
+
+TEST(Clusters, TinyClustersAreNotContactCandidates) {
+  // legs 1.5 mm wide and 1 mm high under a 0.2 m body: their faces are under 1/1000 of the
+  // body's largest face
+  const Model m = load_model("gen:four_legged:leg=0.0015,leg_height=0.001");
+  const ClusteredModel c = cluster_model(m.mesh);
+  int small = 0;
+  for (const Cluster& k : c.clusters) {
+    double largest = 0;
+    for (const Cluster& j : c.clusters) {
+      largest = std::max(largest, j.area);
+    }
+    EXPECT_EQ(k.contact, k.area >= 1e-3 * largest);
+    small += k.contact ? 0 : 1;
+  }
+  EXPECT_GT(small, 0);
 }
 
 TEST(Clusters, TableTopIsNotMergedWithItsUnderside) {

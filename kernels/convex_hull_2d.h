@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace plinth {
+
+/// Convex hull of 2D points (Andrew's monotone chain): the hull's corners counter-clockwise,
+/// starting at the lowest-x (then lowest-y) point, collinear points on its edges left out.
+/// Fewer than three distinct points give those points; all collinear gives the two ends.
+std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> points);
+
+/// Signed area of a polygon (positive when counter-clockwise).
+double polygon_area(const std::vector<Eigen::Vector2d>& polygon);
+
+}  // namespace plinth
