@@ -1,5 +1,6 @@
 # engine: the pipeline stages over plain data, and the command line (engine/cli).
 add_library(plinth_engine STATIC
+  cluster_cache.cpp
   clusters.cpp
   datasets_path.cpp
   file_bytes.cpp

@@ -144,11 +144,12 @@ const char* convexity_name(Convexity c) {
   return "NOTCLASSIFIED";
 }
 
-ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options) {
+ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options,
+                             const std::filesystem::path& cache_dir) {
   const auto start = std::chrono::steady_clock::now();
   ClusteredModel out;
   const FaceAdjacency adj = face_adjacency(mesh.F, mesh.V.rows());
-  const PlanarClusters pc = planar_clusters(mesh.V, mesh.F, adj, options.planar);
+  const PlanarClusters pc = cached_planar_clusters(mesh, adj, options.planar, cache_dir, out.cache);
   out.planar_clusters = pc.num_clusters;
 
   // members and fitted plane of each planar cluster

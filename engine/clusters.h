@@ -6,9 +6,11 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "engine/cluster_cache.h"
 #include "engine/mesh.h"
 #include "kernels/min_area_rectangle.h"
 #include "kernels/planar_clusters.h"
@@ -71,9 +73,10 @@ struct ClusterOptions {
 /// A mesh's clusters. Frame M is the mesh's own frame.
 struct ClusteredModel {
   std::vector<Cluster> clusters;
-  std::vector<int32_t> face_cluster;  ///< #F: the cluster of each triangle
-  int64_t planar_clusters = 0;        ///< clusters before table legs were merged
-  double time_s = 0;                  ///< adjacency, clustering and parameters, seconds
+  std::vector<int32_t> face_cluster;       ///< #F: the cluster of each triangle
+  int64_t planar_clusters = 0;             ///< clusters before table legs were merged
+  double time_s = 0;                       ///< adjacency, clustering and parameters, seconds
+  CacheResult cache = CacheResult::kNone;  ///< where the planar clusters came from
 };
 
 /// Cluster a repaired mesh and compute every cluster's parameters.
@@ -88,6 +91,9 @@ struct ClusteredModel {
 /// Table legs (Definition 3): CONVEX clusters i, j that are not neighbours, with
 /// |(p_i - p_j)·n_i| < leg_offset and 1 - n_i·n_j < leg_normal both ways, merge (transitively).
 /// Candidates come from buckets of quantised normals and plane offsets, not from all pairs.
-ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options = {});
+///
+/// cache_dir: a folder for cached planar clusters (see cached_planar_clusters); empty for none.
+ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options = {},
+                             const std::filesystem::path& cache_dir = {});
 
 }  // namespace plinth

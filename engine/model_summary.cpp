@@ -163,8 +163,9 @@ std::string clusters_text(const Model& m, const ClusteredModel& c) {
   out << "clusters     " << c.clusters.size() << " (" << convex << " convex, " << concave
       << " concave, " << int(c.clusters.size()) - convex - concave << " not classified; " << legs
       << " table-leg clusters from " << c.planar_clusters << " planar ones)\n";
-  out << "time         " << fmt("%.2f", c.time_s * 1e3)
-      << " ms (adjacency, clustering, parameters)\n";
+  out << "time         " << fmt("%.2f", c.time_s * 1e3) << " ms (adjacency, clustering, parameters)"
+      << (c.cache == CacheResult::kNone ? "" : std::string(", cache ") + cache_result_name(c.cache))
+      << "\n";
 
   // the largest clusters by area
   std::vector<const Cluster*> by_area;

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(plinth_tests
   datasets/generated/generated_models_test.cpp
   engine/cli/main_test.cpp
+  engine/cluster_cache_test.cpp
   engine/clusters_test.cpp
   engine/model_test.cpp
   engine/read_assimp_test.cpp

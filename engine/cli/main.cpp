@@ -3,6 +3,7 @@
 // (a file or an argument), 1 an internal failure.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -108,6 +109,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
   cluster->add_option("--json", cluster_json, "Write the clusters as JSON to this file");
+  std::string cache_dir = std::getenv("PLINTH_CACHE") ? std::getenv("PLINTH_CACHE") : "";
+  cluster->add_option("--cache", cache_dir,
+                      "Folder caching clustered models by content and thresholds (default "
+                      "$PLINTH_CACHE; none when unset)");
   add_load_options(cluster, load);
 
   // plinth models
@@ -141,7 +146,8 @@ int main(int argc, char** argv) {
     if (cluster->parsed()) {
       cluster_options.planar.max_angle = max_angle_deg * 3.14159265358979323846 / 180.0;
       const plinth::Model model = plinth::load_model(model_path, load);
-      const plinth::ClusteredModel clusters = plinth::cluster_model(model.mesh, cluster_options);
+      const plinth::ClusteredModel clusters =
+          plinth::cluster_model(model.mesh, cluster_options, cache_dir);
       if (!cluster_json.empty()) {
         write_file_atomically(cluster_json, plinth::clusters_json(model, clusters).dump() + "\n");
       }
