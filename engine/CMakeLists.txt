@@ -10,6 +10,7 @@ add_library(plinth_engine STATIC
   read_off.cpp
   read_pcd.cpp
   read_ply.cpp
+  render.cpp
   repair.cpp
   text_scanner.cpp
 )
@@ -18,7 +19,7 @@ target_compile_definitions(plinth_engine PRIVATE
                            PLINTH_DATASETS_DEFAULT="${PLINTH_DATASETS_DEFAULT}")
 target_link_libraries(plinth_engine
   PUBLIC plinth_kernels plinth_datasets nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp plinth_warnings)
+  PRIVATE assimp::assimp TBB::tbb ${OpenCV_LIBS} plinth_warnings)
 
 add_executable(plinth cli/main.cpp cli/demo.cpp)
 target_link_libraries(plinth PRIVATE plinth_engine CLI11::CLI11 plinth_warnings)

@@ -10,8 +10,9 @@ add_library(plinth_kernels STATIC
   orient_faces.cpp
   planar_clusters.cpp
   polygon_triangulation.cpp
+  ray_scene.cpp
   weld_vertices.cpp
 )
 target_include_directories(plinth_kernels PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse
+target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree
                       plinth_warnings)

@@ -11,6 +11,7 @@ add_executable(plinth_tests
   engine/read_off_test.cpp
   engine/read_pcd_test.cpp
   engine/read_ply_test.cpp
+  engine/render_test.cpp
   engine/repair_test.cpp
   engine/shared_datasets_test.cpp
   kernels/convex_hull_2d_test.cpp
@@ -21,10 +22,12 @@ add_executable(plinth_tests
   kernels/min_area_rectangle_test.cpp
   kernels/orient_faces_test.cpp
   kernels/planar_clusters_test.cpp
+  kernels/ray_scene_test.cpp
   kernels/polygon_triangulation_test.cpp
   kernels/weld_vertices_test.cpp
 )
-target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main plinth_warnings)
+target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main ${OpenCV_LIBS}
+                      plinth_warnings)
 target_compile_definitions(plinth_tests PRIVATE
   PLINTH_BINARY="$<TARGET_FILE:plinth>"
   PLINTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -2,6 +2,7 @@
 // plinth's command line: parses, calls the engine, prints. Exit codes: 0 success, 2 bad input
 // (a file or an argument), 1 an internal failure.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "engine/error.h"
 #include "engine/model.h"
 #include "engine/model_summary.h"
+#include "engine/render.h"
 
 namespace {
 
@@ -109,6 +111,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
   cluster->add_option("--json", cluster_json, "Write the clusters as JSON to this file");
+  std::string render_png;
+  std::array<int, 2> render_size = {800, 600};
+  cluster->add_option("--render", render_png,
+                      "Write a picture of the clusters (each its own colour) to this PNG");
+  cluster->add_option("--size", render_size, "Picture size: WIDTH HEIGHT in pixels")
+      ->check(CLI::Range(16, 8192))
+      ->capture_default_str();
   std::string cache_dir = std::getenv("PLINTH_CACHE") ? std::getenv("PLINTH_CACHE") : "";
   cluster->add_option("--cache", cache_dir,
                       "Folder caching clustered models by content and thresholds (default "
@@ -150,6 +159,13 @@ int main(int argc, char** argv) {
           plinth::cluster_model(model.mesh, cluster_options, cache_dir);
       if (!cluster_json.empty()) {
         write_file_atomically(cluster_json, plinth::clusters_json(model, clusters).dump() + "\n");
+      }
+      if (!render_png.empty()) {
+        plinth::RenderOptions ro;
+        ro.width = render_size[0];
+        ro.height = render_size[1];
+        plinth::write_png(render_png,
+                          plinth::render_clusters(model.mesh, clusters.face_cluster, ro));
       }
       std::cout << plinth::clusters_text(model, clusters);
       return 0;

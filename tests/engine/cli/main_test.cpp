@@ -145,6 +145,24 @@ TEST(Cli, ClusterJsonInTheDocumentedFormat) {
   EXPECT_NE(fc[0], fc[1]);
 }
 
+TEST(Cli, ClusterRenderWritesAPngOfTheAskedSize) {
+  const std::string png = (test::temp_dir() / "mug.png").string();
+  const CliRun r = plinth("cluster gen:mug --render " + png + " --size 160 120");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream f(png, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), {});
+  ASSERT_GT(bytes.size(), 24u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  // width and height, big-endian, in the IHDR chunk
+  auto be32 = [&](size_t at) {
+    return (uint8_t(bytes[at]) << 24) | (uint8_t(bytes[at + 1]) << 16) |
+           (uint8_t(bytes[at + 2]) << 8) | uint8_t(bytes[at + 3]);
+  };
+  EXPECT_EQ(be32(16), 160u);
+  EXPECT_EQ(be32(20), 120u);
+  EXPECT_EQ(plinth("cluster gen:mug --render /no/such/dir/x.png").code, 2);
+}
+
 TEST(Cli, ClusterOptionsAndBadInput) {
   EXPECT_EQ(plinth("cluster gen:cylinder --thickness 0.0001 --max-angle 5").code, 0);
   EXPECT_EQ(plinth("cluster gen:cylinder --max-angle 200").code, 2);
