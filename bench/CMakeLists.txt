@@ -6,7 +6,7 @@ set(PLINTH_BENCH_TARGETS "")
 
 function(plinth_add_benchmark name)
   add_executable(${name} ${name}.cpp bench_models.cpp)
-  target_link_libraries(${name} PRIVATE plinth_engine benchmark::benchmark plinth_warnings)
+  target_link_libraries(${name} PRIVATE plinth_engine benchmark::benchmark TBB::tbb plinth_warnings)
   target_compile_definitions(${name} PRIVATE PLINTH_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   set(PLINTH_BENCH_TARGETS ${PLINTH_BENCH_TARGETS} ${name} PARENT_SCOPE)
 endfunction()

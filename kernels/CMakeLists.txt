@@ -11,8 +11,9 @@ add_library(plinth_kernels STATIC
   planar_clusters.cpp
   polygon_triangulation.cpp
   ray_scene.cpp
+  spatial_partition.cpp
   weld_vertices.cpp
 )
 target_include_directories(plinth_kernels PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree
+target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree TBB::tbb
                       plinth_warnings)

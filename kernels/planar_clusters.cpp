@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "kernels/planar_clusters.h"
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <queue>
 #include <unordered_map>
+
+#include "kernels/spatial_partition.h"
 
 namespace plinth {
 namespace {
@@ -154,6 +158,14 @@ struct Entry {
 
 }  // namespace
 
+int planar_cluster_parts(int64_t num_faces) {
+  int parts = 1;
+  while (parts < 8 && int64_t(parts) * 2 * kFacesPerPart <= num_faces) {
+    parts *= 2;
+  }
+  return parts;
+}
+
 PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAdjacency& adj,
                                const PlanarClusterOptions& options) {
   const int32_t nf = static_cast<int32_t>(F.rows());
@@ -216,14 +228,25 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     return fit(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns, inv_t2);
   };
 
-  // the queue: every dual-graph edge once, keyed by its merge cost
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  // parts of the dual graph, by a spatial split of the face centroids: their number depends on
+  // the mesh's size only, never on the threads, so the result is the same for any thread count
+  const int num_parts = planar_cluster_parts(nf);
+  MatX3d centroids(nf, 3);
+  for (int32_t f = 0; f < nf; ++f) {
+    centroids.row(f) = clusters[size_t(f)].centroid.transpose();
+  }
+  const std::vector<int32_t> part = spatial_partition(centroids, num_parts);
+
+  // each dual-graph edge once, within its part or across parts
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> inside(static_cast<size_t>(num_parts));
+  std::vector<std::pair<int32_t, int32_t>> across;
   for (int32_t f = 0; f < nf; ++f) {
     for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
          ++q) {
       const int32_t g = adj.neighbors[size_t(q)];
       if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g)) {
-        queue.push({merged_fit(clusters[size_t(f)], clusters[size_t(g)]).cost, f, g});
+        (part[size_t(f)] == part[size_t(g)] ? inside[size_t(part[size_t(f)])] : across)
+            .emplace_back(f, g);
       }
     }
   }
@@ -247,10 +270,8 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     }
   };
 
-  // refused pairs, with both clusters' versions then: the same pair is met again through each
-  // dual edge of a shared border, and need not be fitted again until one side has grown
+  // cluster versions (merges made into each), for the memo of refused pairs
   std::vector<uint32_t> version(size_t(nf), 0);
-  std::unordered_map<uint64_t, uint64_t> refused;
   auto pair_key = [](int32_t lo, int32_t hi) {
     return (uint64_t(uint32_t(lo)) << 32) | uint32_t(hi);
   };
@@ -258,145 +279,179 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     return (uint64_t(version[size_t(lo)]) << 32) | version[size_t(hi)];
   };
 
-  // merge cheapest first, re-keying stale entries
-  while (!queue.empty()) {
-    const Entry e = queue.top();
-    queue.pop();
-    ++out.queue_pops;
-    const int32_t a = find(e.a);
-    const int32_t b = find(e.b);
-    if (a == b) {
-      continue;
+  // greedy merging over a set of face pairs; runs over disjoint parts may go in parallel, as
+  // they touch disjoint clusters
+  struct Stats {
+    int64_t merges = 0, exact_checks = 0, queue_pops = 0, fits = 0;
+  };
+  auto run = [&](const std::vector<std::pair<int32_t, int32_t>>& pairs, Stats& st) {
+    // the queue: each pair keyed by its merge cost, against the clusters as they are now
+    std::vector<Entry> entries;
+    entries.reserve(pairs.size());
+    for (const auto& [f, g] : pairs) {
+      const int32_t a = find(f), b = find(g);
+      if (a != b) {
+        entries.push_back({merged_fit(clusters[size_t(a)], clusters[size_t(b)]).cost, f, g});
+      }
     }
-    const int32_t lo_id = std::min(a, b);
-    const int32_t hi_id = std::max(a, b);
-    const auto seen = refused.find(pair_key(lo_id, hi_id));
-    if (seen != refused.end() && seen->second == versions(lo_id, hi_id)) {
-      continue;
-    }
-    auto refuse = [&] { refused[pair_key(lo_id, hi_id)] = versions(lo_id, hi_id); };
-    Cluster& A = clusters[size_t(lo_id)];
-    Cluster& B = clusters[size_t(hi_id)];
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue(std::greater<Entry>(),
+                                                                              std::move(entries));
 
-    // a stale key is re-keyed with a cheap lower bound of the cost while that exceeds the
-    // queue's top; the full plane fit waits until the entry is really next
-    const double merged_area = A.area + B.area;
-    if (merged_area > 0 && !queue.empty()) {
-      const Eigen::Vector3d c0 = (A.m1 + B.m1) / merged_area;
-      const Eigen::Matrix3d C = (A.m2 + B.m2) / merged_area - c0 * c0.transpose();
-      const double lb = smallest_eigenvalue_lower_bound(C) * merged_area * inv_t2 +
-                        std::max(0.0, merged_area - (A.ns + B.ns).norm());
-      if (lb > e.cost && lb > queue.top().cost) {
-        queue.push({lb, lo_id, hi_id});
+    // refused pairs, with both clusters' versions then: the same pair is met again through
+    // each dual edge of a shared border, and need not be fitted again until one side has grown
+    std::unordered_map<uint64_t, uint64_t> refused;
+
+    // merge cheapest first, re-keying stale entries
+    while (!queue.empty()) {
+      const Entry e = queue.top();
+      queue.pop();
+      ++st.queue_pops;
+      const int32_t a = find(e.a);
+      const int32_t b = find(e.b);
+      if (a == b) {
         continue;
       }
-    }
-    const Fit m = merged_fit(A, B);
-    ++out.fits;
-    // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
-    // (every other entry's true cost is at least its key, so this one is still the cheapest)
-    if (m.cost > e.cost && !queue.empty() && m.cost > queue.top().cost) {
-      queue.push({m.cost, std::min(a, b), std::max(a, b)});
-      continue;
-    }
-
-    // refuse at once when the spread is surely too wide: spread >= 2 standard deviations
-    if (2.0 * std::sqrt(m.variance) > options.thickness) {
-      refuse();
-      continue;
-    }
-
-    // lower bounds from the clusters' own extreme vertices and normals: refuse in O(1)
-    std::array<Eigen::Vector3d, 16> pts;
-    std::array<Eigen::Vector3d, 8> nrm;
-    int n_pts = 0, n_nrm = 0;
-    for (const Cluster* X : {&A, &B}) {
-      for (int i = 0; i < X->n_support; ++i) {
-        pts[size_t(n_pts++)] = X->support[size_t(i)];
+      const int32_t lo_id = std::min(a, b);
+      const int32_t hi_id = std::max(a, b);
+      const auto seen = refused.find(pair_key(lo_id, hi_id));
+      if (seen != refused.end() && seen->second == versions(lo_id, hi_id)) {
+        continue;
       }
-      for (int i = 0; i < X->n_normals; ++i) {
-        nrm[size_t(n_nrm++)] = X->normals[size_t(i)];
-      }
-    }
-    double lb_lo = 0, lb_hi = 0, lb_cos = 1;
-    for (int i = 0; i < n_pts; ++i) {
-      const double h = m.normal.dot(pts[size_t(i)] - m.centroid);
-      lb_lo = i ? std::min(lb_lo, h) : h;
-      lb_hi = i ? std::max(lb_hi, h) : h;
-    }
-    for (int i = 0; i < n_nrm; ++i) {
-      lb_cos = std::min(lb_cos, m.normal.dot(nrm[size_t(i)]));
-    }
-    if (lb_hi - lb_lo > options.thickness || lb_cos < cos_max_angle) {
-      refuse();
-      continue;
-    }
+      auto refuse = [&] { refused[pair_key(lo_id, hi_id)] = versions(lo_id, hi_id); };
+      Cluster& A = clusters[size_t(lo_id)];
+      Cluster& B = clusters[size_t(hi_id)];
 
-    // bounds of the merged slab and normal cone from the two clusters' bounds
-    double lo = 0, hi = 0, radius = 0;
-    bool first = true;
-    for (const Cluster* X : {&A, &B}) {
-      const double tilt = (m.normal - X->normal).norm();
-      const double shift = m.normal.dot(X->centroid - m.centroid);
-      const double x_lo = shift + X->lo - tilt * X->radius;
-      const double x_hi = shift + X->hi + tilt * X->radius;
-      lo = first ? x_lo : std::min(lo, x_lo);
-      hi = first ? x_hi : std::max(hi, x_hi);
-      radius = std::max(radius, (X->centroid - m.centroid).norm() + X->radius);
-      first = false;
-    }
-    // the face normals' cone about the merged normal: each cluster's cone seen from it
-    Angle half;
-    for (const Cluster* X : {&A, &B}) {
-      if (X->has_normals) {
-        half = larger(half, add(angle_of(m.normal, X->axis), {X->cos_h, X->sin_h}));
+      // a stale key is re-keyed with a cheap lower bound of the cost while that exceeds the
+      // queue's top; the full plane fit waits until the entry is really next
+      const double merged_area = A.area + B.area;
+      if (merged_area > 0 && !queue.empty()) {
+        const Eigen::Vector3d c0 = (A.m1 + B.m1) / merged_area;
+        const Eigen::Matrix3d C = (A.m2 + B.m2) / merged_area - c0 * c0.transpose();
+        const double lb = smallest_eigenvalue_lower_bound(C) * merged_area * inv_t2 +
+                          std::max(0.0, merged_area - (A.ns + B.ns).norm());
+        if (lb > e.cost && lb > queue.top().cost) {
+          queue.push({lb, lo_id, hi_id});
+          continue;
+        }
       }
-    }
-    const bool has_normals = A.has_normals || B.has_normals;
-    const Eigen::Vector3d axis = m.normal;
-    const Angle angle_bound = half;
+      const Fit m = merged_fit(A, B);
+      ++st.fits;
+      // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
+      // (every other entry's true cost is at least its key, so this one is still the cheapest)
+      if (m.cost > e.cost && !queue.empty() && m.cost > queue.top().cost) {
+        queue.push({m.cost, std::min(a, b), std::max(a, b)});
+        continue;
+      }
 
-    // undecided by the bounds: scan the members for the exact values
-    if (hi - lo > options.thickness || angle_bound.c < cos_max_angle) {
-      ++out.exact_checks;
-      double e_lo = 0, e_hi = 0, e_radius = 0, e_cos = 1;
-      scan(A, m.normal, m.centroid, e_lo, e_hi, e_radius, e_cos);
-      scan(B, m.normal, m.centroid, e_lo, e_hi, e_radius, e_cos);
-      if (e_hi - e_lo > options.thickness || e_cos < cos_max_angle) {
+      // refuse at once when the spread is surely too wide: spread >= 2 standard deviations
+      if (2.0 * std::sqrt(m.variance) > options.thickness) {
         refuse();
         continue;
       }
-      lo = e_lo;
-      hi = e_hi;
-      radius = e_radius;
-      half = {e_cos, std::sqrt(std::max(0.0, 1 - e_cos * e_cos))};
-    }
 
-    // merge the higher-numbered cluster into the lower
-    select_support(pts.data(), n_pts, m.normal, A.support, A.n_support);
-    select_normals(nrm.data(), n_nrm, m.normal, A.normals, A.n_normals);
-    A.area += B.area;
-    A.m1 += B.m1;
-    A.m2 += B.m2;
-    A.ns += B.ns;
-    A.normal = m.normal;
-    A.centroid = m.centroid;
-    A.lo = lo;
-    A.hi = hi;
-    A.radius = radius;
-    A.axis = axis;
-    A.cos_h = half.c;
-    A.sin_h = half.s;
-    A.has_normals = has_normals;
-    if (A.faces.size() < B.faces.size()) {
-      std::swap(A.faces, B.faces);
+      // lower bounds from the clusters' own extreme vertices and normals: refuse in O(1)
+      std::array<Eigen::Vector3d, 16> pts;
+      std::array<Eigen::Vector3d, 8> nrm;
+      int n_pts = 0, n_nrm = 0;
+      for (const Cluster* X : {&A, &B}) {
+        for (int i = 0; i < X->n_support; ++i) {
+          pts[size_t(n_pts++)] = X->support[size_t(i)];
+        }
+        for (int i = 0; i < X->n_normals; ++i) {
+          nrm[size_t(n_nrm++)] = X->normals[size_t(i)];
+        }
+      }
+      double lb_lo = 0, lb_hi = 0, lb_cos = 1;
+      for (int i = 0; i < n_pts; ++i) {
+        const double h = m.normal.dot(pts[size_t(i)] - m.centroid);
+        lb_lo = i ? std::min(lb_lo, h) : h;
+        lb_hi = i ? std::max(lb_hi, h) : h;
+      }
+      for (int i = 0; i < n_nrm; ++i) {
+        lb_cos = std::min(lb_cos, m.normal.dot(nrm[size_t(i)]));
+      }
+      if (lb_hi - lb_lo > options.thickness || lb_cos < cos_max_angle) {
+        refuse();
+        continue;
+      }
+
+      // bounds of the merged slab and normal cone from the two clusters' bounds
+      double lo = 0, hi = 0, radius = 0;
+      bool first = true;
+      for (const Cluster* X : {&A, &B}) {
+        const double tilt = (m.normal - X->normal).norm();
+        const double shift = m.normal.dot(X->centroid - m.centroid);
+        const double x_lo = shift + X->lo - tilt * X->radius;
+        const double x_hi = shift + X->hi + tilt * X->radius;
+        lo = first ? x_lo : std::min(lo, x_lo);
+        hi = first ? x_hi : std::max(hi, x_hi);
+        radius = std::max(radius, (X->centroid - m.centroid).norm() + X->radius);
+        first = false;
+      }
+      // the face normals' cone about the merged normal: each cluster's cone seen from it
+      Angle half;
+      for (const Cluster* X : {&A, &B}) {
+        if (X->has_normals) {
+          half = larger(half, add(angle_of(m.normal, X->axis), {X->cos_h, X->sin_h}));
+        }
+      }
+      const bool has_normals = A.has_normals || B.has_normals;
+      const Eigen::Vector3d axis = m.normal;
+      const Angle angle_bound = half;
+
+      // undecided by the bounds: scan the members for the exact values
+      if (hi - lo > options.thickness || angle_bound.c < cos_max_angle) {
+        ++st.exact_checks;
+        double e_lo = 0, e_hi = 0, e_radius = 0, e_cos = 1;
+        scan(A, m.normal, m.centroid, e_lo, e_hi, e_radius, e_cos);
+        scan(B, m.normal, m.centroid, e_lo, e_hi, e_radius, e_cos);
+        if (e_hi - e_lo > options.thickness || e_cos < cos_max_angle) {
+          refuse();
+          continue;
+        }
+        lo = e_lo;
+        hi = e_hi;
+        radius = e_radius;
+        half = {e_cos, std::sqrt(std::max(0.0, 1 - e_cos * e_cos))};
+      }
+
+      // merge the higher-numbered cluster into the lower
+      select_support(pts.data(), n_pts, m.normal, A.support, A.n_support);
+      select_normals(nrm.data(), n_nrm, m.normal, A.normals, A.n_normals);
+      A.area += B.area;
+      A.m1 += B.m1;
+      A.m2 += B.m2;
+      A.ns += B.ns;
+      A.normal = m.normal;
+      A.centroid = m.centroid;
+      A.lo = lo;
+      A.hi = hi;
+      A.radius = radius;
+      A.axis = axis;
+      A.cos_h = half.c;
+      A.sin_h = half.s;
+      A.has_normals = has_normals;
+      if (A.faces.size() < B.faces.size()) {
+        std::swap(A.faces, B.faces);
+      }
+      A.faces.insert(A.faces.end(), B.faces.begin(), B.faces.end());
+      B.faces.clear();
+      B.faces.shrink_to_fit();
+      parent[size_t(hi_id)] = lo_id;
+      ++version[size_t(lo_id)];
+      ++st.merges;
     }
-    A.faces.insert(A.faces.end(), B.faces.begin(), B.faces.end());
-    B.faces.clear();
-    B.faces.shrink_to_fit();
-    parent[size_t(hi_id)] = lo_id;
-    ++version[size_t(lo_id)];
-    ++out.merges;
+  };
+
+  // each part on its own (in parallel), then the merges across the parts' borders
+  std::vector<Stats> stats(size_t(num_parts) + 1);
+  tbb::parallel_for(0, num_parts, [&](int p) { run(inside[size_t(p)], stats[size_t(p)]); });
+  run(across, stats.back());
+  for (const Stats& s : stats) {
+    out.merges += s.merges;
+    out.exact_checks += s.exact_checks;
+    out.queue_pops += s.queue_pops;
+    out.fits += s.fits;
   }
 
   // number the clusters by their lowest face

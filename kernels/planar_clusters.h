@@ -27,6 +27,14 @@ struct PlanarClusters {
   int64_t fits = 0;          ///< plane fits of candidate merges (a 3x3 eigen problem each)
 };
 
+/// Faces per part of the parallel clustering (see planar_clusters).
+inline constexpr int64_t kFacesPerPart = 8192;
+
+/// Parts a mesh of `num_faces` faces is clustered in: the largest power of two, at most 8, with
+/// at least kFacesPerPart faces each (a function of the size only, so any thread count gives
+/// the same clusters).
+int planar_cluster_parts(int64_t num_faces);
+
 /// Greedy bottom-up planar clustering over the dual graph (Garland, Willmott and Heckbert's
 /// hierarchical face clustering, with hard planarity bounds).
 ///
@@ -39,7 +47,12 @@ struct PlanarClusters {
 /// is refused when the merged slab exceeds `thickness` or a face strays from the fitted normal
 /// by more than `max_angle`. Both are decided in O(1) from per-cluster bounds (a slab interval
 /// with a radius, a cone of face normals) where they suffice, by a scan of the members where
-/// not. Ties go to the lower face ids: the result depends only on the input.
+/// not. Ties go to the lower face ids.
+///
+/// Parallel: the faces are split into planar_cluster_parts(#F) spatially compact parts
+/// (spatial_partition of their centroids); each part is clustered on its own, the parts at once
+/// on the TBB pool, then the merges across part borders run. The result depends only on the
+/// input, never on the thread count or the scheduling.
 ///
 /// V: #V by 3 positions; F: #F by 3 indices; adj: face_adjacency(F). Faces of zero area have no
 /// normal and no weight, but their vertices still count toward the slab.

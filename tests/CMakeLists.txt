@@ -23,10 +23,11 @@ add_executable(plinth_tests
   kernels/orient_faces_test.cpp
   kernels/planar_clusters_test.cpp
   kernels/ray_scene_test.cpp
+  kernels/spatial_partition_test.cpp
   kernels/polygon_triangulation_test.cpp
   kernels/weld_vertices_test.cpp
 )
-target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main ${OpenCV_LIBS}
+target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main TBB::tbb ${OpenCV_LIBS}
                       plinth_warnings)
 target_compile_definitions(plinth_tests PRIVATE
   PLINTH_BINARY="$<TARGET_FILE:plinth>"

@@ -2,6 +2,7 @@
 #include "kernels/planar_clusters.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <Eigen/Eigenvalues>
 #include <map>
@@ -163,6 +164,35 @@ TEST(PlanarClusters, AngleBoundStopsWrappingAroundAThinHandle) {
   worst_cluster(m.mesh, with, slab, angle);
   EXPECT_LE(angle, PlanarClusterOptions{}.max_angle + 1e-12);
   EXPECT_GT(with.num_clusters, without.num_clusters);
+}
+
+TEST(PlanarClusters, SameClustersForOneAndTwoThreads) {
+  // over 16k faces: clustered in two parts, at once when threads allow
+  const Model m = load_model("gen:mug:segments=1024");
+  ASSERT_GE(planar_cluster_parts(m.mesh.F.rows()), 2);
+  PlanarClusters one, two;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = cluster(m.mesh);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    two = cluster(m.mesh);
+  }
+  EXPECT_EQ(one.face_cluster, two.face_cluster);
+  EXPECT_EQ(one.num_clusters, two.num_clusters);
+  // the borders between parts keep the bounds too
+  double slab, angle;
+  worst_cluster(m.mesh, two, slab, angle);
+  EXPECT_LE(slab, 0.005 + 1e-12);
+  EXPECT_LE(angle, PlanarClusterOptions{}.max_angle + 1e-12);
+}
+
+TEST(PlanarClusters, PartsDependOnSizeOnly) {
+  EXPECT_EQ(planar_cluster_parts(100), 1);
+  EXPECT_EQ(planar_cluster_parts(2 * kFacesPerPart), 2);
+  EXPECT_EQ(planar_cluster_parts(95000), 8);
+  EXPECT_EQ(planar_cluster_parts(10000000), 8);
 }
 
 TEST(PlanarClusters, SameResultEveryRun) {
