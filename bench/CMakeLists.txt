@@ -13,6 +13,9 @@ endfunction()
 
 plinth_add_benchmark(model_bench)
 plinth_add_benchmark(cluster_bench)
+# the peer: CGAL's VSA, in its own translation unit
+target_sources(cluster_bench PRIVATE vsa_peer.cpp)
+target_link_libraries(cluster_bench PRIVATE CGAL::CGAL)
 
 add_custom_target(bench-run
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PLINTH_BENCH_RESULTS}

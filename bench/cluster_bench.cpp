@@ -6,7 +6,12 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <cmath>
+#include <optional>
+
 #include "bench/bench_models.h"
+#include "bench/vsa_peer.h"
+#include "kernels/cluster_bounds.h"
 #include "kernels/planar_clusters.h"
 
 namespace plinth::bench {
@@ -27,6 +32,27 @@ void BM_PlanarClusters(benchmark::State& state, const BenchModel* b) {
   state.counters["scans"] = double(c.exact_checks) / double(std::max<int64_t>(1, c.merges));
 }
 
+// CGAL's VSA with as many proxies as plinth makes clusters, one thread (it is serial)
+void BM_CgalVsa(benchmark::State& state, const BenchModel* b) {
+  const Mesh& m = b->model.mesh;
+  const PlanarClusters ours = planar_clusters(m.V, m.F, face_adjacency(m.F, m.V.rows()));
+  std::optional<std::vector<int32_t>> proxies;
+  for (auto _ : state) {
+    proxies = vsa_face_proxies(m.V, m.F, size_t(ours.num_clusters));
+    if (!proxies) {
+      state.SkipWithError("not a valid CGAL Surface_mesh (non-manifold)");
+      return;
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * m.F.rows());
+  const ClusterBounds theirs = measure_cluster_bounds(m.V, m.F, *proxies);
+  const ClusterBounds mine = measure_cluster_bounds(m.V, m.F, ours.face_cluster);
+  state.counters["proxies"] = theirs.clusters;
+  state.counters["vsa_max_slab_mm"] = theirs.max_slab * 1e3;
+  state.counters["plinth_max_slab_mm"] = mine.max_slab * 1e3;
+  state.counters["vsa_max_angle_deg"] = theirs.max_angle * 180 / M_PI;
+}
+
 // register one benchmark per model (the point cloud is left to the sweep benchmarks)
 const bool registered = [] {
   for (const BenchModel& b : bench_models()) {
@@ -39,6 +65,10 @@ const bool registered = [] {
         ->Arg(1)
         ->Arg(2)
         ->UseRealTime();
+    benchmark::RegisterBenchmark(("CgalVsa/" + b.name).c_str(), BM_CgalVsa, &b)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->Repetitions(1);
   }
   return true;
 }();

@@ -1,6 +1,7 @@
 # kernels: hot loops over plain arrays, one algorithm per file; nothing here knows of files,
 # models, sweeps or the command line.
 add_library(plinth_kernels STATIC
+  cluster_bounds.cpp
   convex_hull_2d.cpp
   face_adjacency.cpp
   grid_triangulation.cpp

@@ -14,6 +14,7 @@ add_executable(plinth_tests
   engine/render_test.cpp
   engine/repair_test.cpp
   engine/shared_datasets_test.cpp
+  kernels/cluster_bounds_test.cpp
   kernels/convex_hull_2d_test.cpp
   kernels/face_adjacency_test.cpp
   kernels/grid_triangulation_test.cpp

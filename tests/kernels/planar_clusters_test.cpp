@@ -11,6 +11,7 @@
 
 #include "engine/datasets_path.h"
 #include "engine/model.h"
+#include "kernels/cluster_bounds.h"
 #include "tests/kernels/test_meshes.h"
 
 namespace plinth {
@@ -21,54 +22,11 @@ PlanarClusters cluster(const Mesh& m, const PlanarClusterOptions& o = {}) {
 }
 
 // the largest slab and face angle over all clusters, recomputed from the vertices: each
-// cluster's plane fitted afresh (area-weighted), independent of the kernel's bookkeeping
+// cluster's plane fitted afresh, independent of the kernel's bookkeeping
 void worst_cluster(const Mesh& m, const PlanarClusters& c, double& slab, double& angle) {
-  slab = 0;
-  angle = 0;
-  std::map<int32_t, std::vector<int32_t>> members;
-  for (int32_t f = 0; f < m.F.rows(); ++f) {
-    members[c.face_cluster[size_t(f)]].push_back(f);
-  }
-  for (const auto& [id, faces] : members) {
-    double area = 0;
-    Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();
-    for (int32_t f : faces) {
-      const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), d = m.V.row(m.F(f, 2));
-      const Eigen::Vector3d cr = (b - a).cross(d - a);
-      const double A = 0.5 * cr.norm();
-      const Eigen::Vector3d s = a + b + d;
-      area += A;
-      m1 += A * s / 3;
-      m2 +=
-          A / 12 * (a * a.transpose() + b * b.transpose() + d * d.transpose() + s * s.transpose());
-      ns += 0.5 * cr;
-    }
-    if (area <= 0) {
-      continue;
-    }
-    const Eigen::Vector3d c0 = m1 / area;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m2 / area - c0 * c0.transpose());
-    Eigen::Vector3d n = eig.eigenvectors().col(0);
-    if (n.dot(ns) < 0) {
-      n = -n;
-    }
-    double lo = 1e9, hi = -1e9;
-    for (int32_t f : faces) {
-      for (int k = 0; k < 3; ++k) {
-        const double h = n.dot(m.V.row(m.F(f, k)).transpose());
-        lo = std::min(lo, h);
-        hi = std::max(hi, h);
-      }
-      const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), d = m.V.row(m.F(f, 2));
-      const Eigen::Vector3d cr = (b - a).cross(d - a);
-      if (cr.norm() > 0) {
-        angle =
-            std::max(angle, std::atan2(n.cross(cr.normalized()).norm(), n.dot(cr.normalized())));
-      }
-    }
-    slab = std::max(slab, hi - lo);
-  }
+  const ClusterBounds b = measure_cluster_bounds(m.V, m.F, c.face_cluster);
+  slab = b.max_slab;
+  angle = b.max_angle;
 }
 
 TEST(PlanarClusters, CubeHasSixClustersOfTwoFaces) {
