@@ -11,6 +11,7 @@
 
 #include "bench/bench_models.h"
 #include "bench/vsa_peer.h"
+#include "engine/process_memory.h"
 #include "kernels/cluster_bounds.h"
 #include "kernels/planar_clusters.h"
 
@@ -28,7 +29,10 @@ void BM_PlanarClusters(benchmark::State& state, const BenchModel* b) {
     benchmark::DoNotOptimize(c);
   }
   state.SetItemsProcessed(state.iterations() * m.F.rows());
+  const ClusterBounds bounds = measure_cluster_bounds(m.V, m.F, c.face_cluster);
   state.counters["clusters"] = c.num_clusters;
+  state.counters["max_slab_mm"] = bounds.max_slab * 1e3;
+  state.counters["max_angle_deg"] = bounds.max_angle * 180 / M_PI;
   state.counters["scans"] = double(c.exact_checks) / double(std::max<int64_t>(1, c.merges));
 }
 
@@ -76,4 +80,14 @@ const bool registered = [] {
 }  // namespace
 }  // namespace plinth::bench
 
-BENCHMARK_MAIN();
+// plinth's own process setting, so the figures are what plinth runs with
+int main(int argc, char** argv) {
+  plinth::keep_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -31,34 +31,42 @@ struct Cluster {
   bool has_normals = false;  // false: no face with a normal yet
   // a few of the cluster's own vertices and face normals, the extreme ones: the spread and
   // angle over them bound the merged values from below, so a hopeless merge is refused in O(1)
-  std::array<Eigen::Vector3d, 8> support;
-  int n_support = 0;
-  std::array<Eigen::Vector3d, 4> normals;
-  int n_normals = 0;
-  std::vector<int32_t> faces;
+  std::array<int32_t, 8> support;  // vertex ids
+  int32_t n_support = 0;
+  std::array<int32_t, 4> normals;  // face ids
+  int32_t n_normals = 0;
+  int32_t head = -1, tail = -1;  // member faces, linked through `next`
 };
 
-// keep the points of `pts` extreme along n and along three directions in the plane
+// keep (as positions in `pts`) the points extreme along n and three directions in the plane
 void select_support(const Eigen::Vector3d* pts, int n, const Eigen::Vector3d& normal,
-                    std::array<Eigen::Vector3d, 8>& out, int& n_out) {
+                    std::array<int, 8>& out, int& n_out) {
   const Eigen::Vector3d u = normal.unitOrthogonal();
   const Eigen::Vector3d w = normal.cross(u);
   const Eigen::Vector3d dirs[4] = {normal, u, w, (u + w).normalized()};
   n_out = 0;
   for (const Eigen::Vector3d& d : dirs) {
     int lo = 0, hi = 0;
+    double h_lo = pts[0].dot(d), h_hi = h_lo;
     for (int i = 1; i < n; ++i) {
-      lo = pts[i].dot(d) < pts[lo].dot(d) ? i : lo;
-      hi = pts[i].dot(d) > pts[hi].dot(d) ? i : hi;
+      const double h = pts[i].dot(d);
+      if (h < h_lo) {
+        h_lo = h;
+        lo = i;
+      }
+      if (h > h_hi) {
+        h_hi = h;
+        hi = i;
+      }
     }
-    out[size_t(n_out++)] = pts[lo];
-    out[size_t(n_out++)] = pts[hi];
+    out[size_t(n_out++)] = lo;
+    out[size_t(n_out++)] = hi;
   }
 }
 
-// keep the face normals farthest from n
+// keep (as positions in `ns`) the face normals farthest from n
 void select_normals(const Eigen::Vector3d* ns, int n, const Eigen::Vector3d& normal,
-                    std::array<Eigen::Vector3d, 4>& out, int& n_out) {
+                    std::array<int, 4>& out, int& n_out) {
   std::array<int, 8> order;
   for (int i = 0; i < n; ++i) {
     order[size_t(i)] = i;
@@ -67,7 +75,7 @@ void select_normals(const Eigen::Vector3d* ns, int n, const Eigen::Vector3d& nor
             [&](int a, int b) { return ns[a].dot(normal) < ns[b].dot(normal); });
   n_out = std::min(n, 4);
   for (int i = 0; i < n_out; ++i) {
-    out[size_t(i)] = ns[order[size_t(i)]];
+    out[size_t(i)] = order[size_t(i)];
   }
 }
 
@@ -183,6 +191,9 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   // one cluster per face, with exact moments of the triangle
   std::vector<Cluster> clusters(static_cast<size_t>(nf));
   std::vector<int32_t> parent(static_cast<size_t>(nf));
+  std::vector<int32_t> next(static_cast<size_t>(nf), -1);             // member lists
+  std::vector<Eigen::Vector3d> face_normal(static_cast<size_t>(nf));  // unit, or zero
+
   for (int32_t f = 0; f < nf; ++f) {
     Cluster& c = clusters[size_t(f)];
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
@@ -208,13 +219,16 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       c.lo = -c.radius;
       c.hi = c.radius;
     }
-    const Eigen::Vector3d corners[3] = {a, b, d};
-    select_support(corners, 3, c.normal, c.support, c.n_support);
+    for (int k = 0; k < 3; ++k) {
+      c.support[size_t(k)] = F(f, k);
+    }
+    c.n_support = 3;
+    face_normal[size_t(f)] = area > 0 ? c.normal : Eigen::Vector3d::Zero();
     if (area > 0) {
-      c.normals[0] = c.normal;
+      c.normals[0] = f;
       c.n_normals = 1;
     }
-    c.faces = {f};
+    c.head = c.tail = f;
     parent[size_t(f)] = f;
   }
   auto find = [&](int32_t x) {
@@ -254,7 +268,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   // scan members: the exact slab interval and radius about (n, c), and the largest face angle
   auto scan = [&](const Cluster& X, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double& lo,
                   double& hi, double& radius, double& min_cos) {
-    for (int32_t f : X.faces) {
+    for (int32_t f = X.head; f >= 0; f = next[size_t(f)]) {
       for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3d p = V.row(F(f, k)).transpose() - c;
         const double h = n.dot(p);
@@ -351,14 +365,18 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
 
       // lower bounds from the clusters' own extreme vertices and normals: refuse in O(1)
       std::array<Eigen::Vector3d, 16> pts;
+      std::array<int32_t, 16> pts_id;
       std::array<Eigen::Vector3d, 8> nrm;
+      std::array<int32_t, 8> nrm_id;
       int n_pts = 0, n_nrm = 0;
       for (const Cluster* X : {&A, &B}) {
         for (int i = 0; i < X->n_support; ++i) {
-          pts[size_t(n_pts++)] = X->support[size_t(i)];
+          pts_id[size_t(n_pts)] = X->support[size_t(i)];
+          pts[size_t(n_pts++)] = V.row(X->support[size_t(i)]).transpose();
         }
         for (int i = 0; i < X->n_normals; ++i) {
-          nrm[size_t(n_nrm++)] = X->normals[size_t(i)];
+          nrm_id[size_t(n_nrm)] = X->normals[size_t(i)];
+          nrm[size_t(n_nrm++)] = face_normal[size_t(X->normals[size_t(i)])];
         }
       }
       double lb_lo = 0, lb_hi = 0, lb_cos = 1;
@@ -416,8 +434,19 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       }
 
       // merge the higher-numbered cluster into the lower
-      select_support(pts.data(), n_pts, m.normal, A.support, A.n_support);
-      select_normals(nrm.data(), n_nrm, m.normal, A.normals, A.n_normals);
+      std::array<int, 8> keep_pts;
+      std::array<int, 4> keep_nrm;
+      int n_keep_pts = 0, n_keep_nrm = 0;
+      select_support(pts.data(), n_pts, m.normal, keep_pts, n_keep_pts);
+      select_normals(nrm.data(), n_nrm, m.normal, keep_nrm, n_keep_nrm);
+      for (int i = 0; i < n_keep_pts; ++i) {
+        A.support[size_t(i)] = pts_id[size_t(keep_pts[size_t(i)])];
+      }
+      A.n_support = n_keep_pts;
+      for (int i = 0; i < n_keep_nrm; ++i) {
+        A.normals[size_t(i)] = nrm_id[size_t(keep_nrm[size_t(i)])];
+      }
+      A.n_normals = n_keep_nrm;
       A.area += B.area;
       A.m1 += B.m1;
       A.m2 += B.m2;
@@ -431,12 +460,8 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       A.cos_h = half.c;
       A.sin_h = half.s;
       A.has_normals = has_normals;
-      if (A.faces.size() < B.faces.size()) {
-        std::swap(A.faces, B.faces);
-      }
-      A.faces.insert(A.faces.end(), B.faces.begin(), B.faces.end());
-      B.faces.clear();
-      B.faces.shrink_to_fit();
+      next[size_t(A.tail)] = B.head;
+      A.tail = B.tail;
       parent[size_t(hi_id)] = lo_id;
       ++version[size_t(lo_id)];
       ++st.merges;

@@ -16,6 +16,7 @@
 #include "engine/error.h"
 #include "engine/model.h"
 #include "engine/model_summary.h"
+#include "engine/process_memory.h"
 #include "engine/render.h"
 
 namespace {
@@ -70,6 +71,7 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  plinth::keep_freed_memory();
   CLI::App app{
       "plinth: plans where a robot can set a grasped object down (Harada et al.'s object "
       "placement planner as a batch engine).\n\nA MODEL is a file (OFF, PLY, OBJ, STL, glTF/GLB, "
