@@ -4,6 +4,7 @@ add_library(plinth_kernels STATIC
   cluster_bounds.cpp
   convex_hull_2d.cpp
   face_adjacency.cpp
+  face_components.cpp
   grid_triangulation.cpp
   lzf_decompress.cpp
   mesh_integrals.cpp

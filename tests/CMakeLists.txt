@@ -17,6 +17,7 @@ add_executable(plinth_tests
   kernels/cluster_bounds_test.cpp
   kernels/convex_hull_2d_test.cpp
   kernels/face_adjacency_test.cpp
+  kernels/face_components_test.cpp
   kernels/grid_triangulation_test.cpp
   kernels/lzf_decompress_test.cpp
   kernels/mesh_integrals_test.cpp

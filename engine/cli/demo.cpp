@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "datasets/generated/generated_models.h"
+#include "engine/clusters.h"
 #include "engine/error.h"
 #include "engine/model.h"
 #include "engine/model_summary.h"
@@ -20,21 +21,22 @@ struct DemoItem {
   LoadOptions options;
 };
 
-// one table row: what loaded, how big, whether closed, what was repaired, how long it took
+// one table row: what loaded, how big, whether closed, its clusters, what was repaired
 bool print_row(const DemoItem& item, std::ostream& out) {
-  char line[512];
+  char line[640];
   const auto start = std::chrono::steady_clock::now();
   try {
     const Model m = load_model(item.source, item.options);
-    const double ms =
+    const double load_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const ClusteredModel c = cluster_model(m.mesh);
     const std::string closed =
         m.stats.closed ? "yes, genus " + std::to_string(m.stats.genus.value_or(0)) : "no";
-    std::snprintf(line, sizeof line, "%-34s %-22s %8lld %-13s %10.4g %11s %8.1f  %s\n",
+    std::snprintf(line, sizeof line, "%-34s %-22s %8lld %-13s %10.4g %11s %8.1f %8zu %8.1f  %s\n",
                   item.label.c_str(), m.format.c_str(), static_cast<long long>(m.stats.triangles),
                   closed.c_str(), m.stats.area,
-                  m.stats.volume ? std::to_string(*m.stats.volume).c_str() : "-", ms,
-                  repairs_text(m.repairs).c_str());
+                  m.stats.volume ? std::to_string(*m.stats.volume).c_str() : "-", load_ms,
+                  c.clusters.size(), c.time_s * 1e3, repairs_text(m.repairs).c_str());
     out << line;
     return true;
   } catch (const InputError& e) {
@@ -47,11 +49,13 @@ bool print_row(const DemoItem& item, std::ostream& out) {
 
 int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream& out) {
   char header[256];
-  std::snprintf(header, sizeof header, "%-34s %-22s %8s %-13s %10s %11s %8s  %s\n", "model",
-                "format", "tris", "closed", "area m2", "volume m3", "ms", "repairs");
+  std::snprintf(header, sizeof header, "%-34s %-22s %8s %-13s %10s %11s %8s %8s %8s  %s\n", "model",
+                "format", "tris", "closed", "area m2", "volume m3", "load ms", "clusters",
+                "clust ms", "repairs");
 
   // every generated model, as tests know them
-  out << "plinth demo: load, repair and measure models\n\ngenerated models (datasets/generated)\n"
+  out << "plinth demo: load, repair, measure and cluster models\n\n"
+      << "generated models (datasets/generated)\n"
       << header;
   bool ok = true;
   for (const gen::GeneratorInfo& g : gen::generators()) {
@@ -84,7 +88,8 @@ int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream&
       ok = print_row(item, out) && ok;
     }
   }
-  out << "\nmore: plinth info MODEL [--json], plinth models, plinth --help\n";
+  out << "\nmore: plinth info MODEL [--json], plinth cluster MODEL [--json F] [--render PNG],\n"
+      << "      plinth models, plinth --help\n";
   return ok ? 0 : 1;
 }
 
