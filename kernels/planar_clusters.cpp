@@ -241,6 +241,17 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   auto merged_fit = [&](const Cluster& A, const Cluster& B) {
     return fit(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns, inv_t2);
   };
+  // a lower bound of the merge's cost without the eigen problem (queue keys need no more)
+  auto cost_lower_bound = [&](const Cluster& A, const Cluster& B) {
+    const double area = A.area + B.area;
+    if (area <= 0) {
+      return 0.0;
+    }
+    const Eigen::Vector3d c0 = (A.m1 + B.m1) / area;
+    const Eigen::Matrix3d C = (A.m2 + B.m2) / area - c0 * c0.transpose();
+    return smallest_eigenvalue_lower_bound(C) * area * inv_t2 +
+           std::max(0.0, area - (A.ns + B.ns).norm());
+  };
 
   // parts of the dual graph, by a spatial split of the face centroids: their number depends on
   // the mesh's size only, never on the threads, so the result is the same for any thread count
@@ -299,13 +310,14 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     int64_t merges = 0, exact_checks = 0, queue_pops = 0, fits = 0;
   };
   auto run = [&](const std::vector<std::pair<int32_t, int32_t>>& pairs, Stats& st) {
-    // the queue: each pair keyed by its merge cost, against the clusters as they are now
+    // the queue: each pair keyed by a lower bound of its merge cost, against the clusters as
+    // they are now
     std::vector<Entry> entries;
     entries.reserve(pairs.size());
     for (const auto& [f, g] : pairs) {
       const int32_t a = find(f), b = find(g);
       if (a != b) {
-        entries.push_back({merged_fit(clusters[size_t(a)], clusters[size_t(b)]).cost, f, g});
+        entries.push_back({cost_lower_bound(clusters[size_t(a)], clusters[size_t(b)]), f, g});
       }
     }
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue(std::greater<Entry>(),
@@ -337,12 +349,8 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
 
       // a stale key is re-keyed with a cheap lower bound of the cost while that exceeds the
       // queue's top; the full plane fit waits until the entry is really next
-      const double merged_area = A.area + B.area;
-      if (merged_area > 0 && !queue.empty()) {
-        const Eigen::Vector3d c0 = (A.m1 + B.m1) / merged_area;
-        const Eigen::Matrix3d C = (A.m2 + B.m2) / merged_area - c0 * c0.transpose();
-        const double lb = smallest_eigenvalue_lower_bound(C) * merged_area * inv_t2 +
-                          std::max(0.0, merged_area - (A.ns + B.ns).norm());
+      if (!queue.empty()) {
+        const double lb = cost_lower_bound(A, B);
         if (lb > e.cost && lb > queue.top().cost) {
           queue.push({lb, lo_id, hi_id});
           continue;
