@@ -5,7 +5,7 @@ set(PLINTH_BENCH_RESULTS ${CMAKE_BINARY_DIR}/bench-results)
 set(PLINTH_BENCH_TARGETS "")
 
 function(plinth_add_benchmark name)
-  add_executable(${name} ${name}.cpp bench_models.cpp)
+  add_executable(${name} ${name}.cpp bench_models.cpp bench_main.cpp)
   target_link_libraries(${name} PRIVATE plinth_engine benchmark::benchmark TBB::tbb plinth_warnings)
   target_compile_definitions(${name} PRIVATE PLINTH_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   set(PLINTH_BENCH_TARGETS ${PLINTH_BENCH_TARGETS} ${name} PARENT_SCOPE)

@@ -11,7 +11,6 @@
 
 #include "bench/bench_models.h"
 #include "bench/vsa_peer.h"
-#include "engine/process_memory.h"
 #include "kernels/cluster_bounds.h"
 #include "kernels/planar_clusters.h"
 
@@ -79,15 +78,3 @@ const bool registered = [] {
 
 }  // namespace
 }  // namespace plinth::bench
-
-// plinth's own process setting, so the figures are what plinth runs with
-int main(int argc, char** argv) {
-  plinth::keep_freed_memory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
-    return 1;
-  }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

@@ -4,7 +4,6 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_models.h"
-#include "engine/process_memory.h"
 #include "engine/repair.h"
 #include "kernels/face_adjacency.h"
 
@@ -54,15 +53,3 @@ const bool registered = [] {
 
 }  // namespace
 }  // namespace plinth::bench
-
-// plinth's own process setting, so the figures are what plinth runs with
-int main(int argc, char** argv) {
-  plinth::keep_freed_memory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
-    return 1;
-  }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/clusters.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,44 +10,11 @@
 
 #include "kernels/convex_hull_2d.h"
 #include "kernels/face_adjacency.h"
+#include "kernels/plane_fit.h"
+#include "kernels/union_find.h"
 
 namespace plinth {
 namespace {
-
-// area-weighted plane of a set of triangles: outward normal and the centroid (on the plane)
-void fit_plane(const Mesh& mesh, const std::vector<int32_t>& faces, double& area,
-               Eigen::Vector3d& normal, Eigen::Vector3d& centroid) {
-  area = 0;
-  Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();
-  const Eigen::Vector3d o = mesh.V.row(mesh.F(faces[0], 0)).transpose();
-  for (int32_t f : faces) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)).transpose() - o;
-    const Eigen::Vector3d b = mesh.V.row(mesh.F(f, 1)).transpose() - o;
-    const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2)).transpose() - o;
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
-    const double A = 0.5 * cross.norm();
-    const Eigen::Vector3d s = a + b + c;
-    area += A;
-    m1 += A * s / 3.0;
-    m2 +=
-        A / 12.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
-    ns += 0.5 * cross;
-  }
-  if (area <= 0) {
-    normal = ns.norm() > 0 ? Eigen::Vector3d(ns.normalized()) : Eigen::Vector3d::UnitZ();
-    centroid = o;
-    return;
-  }
-  const Eigen::Vector3d c = m1 / area;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(m2 / area - c * c.transpose());
-  normal = eig.eigenvectors().col(0).normalized();
-  if (normal.dot(ns) < 0) {
-    normal = -normal;
-  }
-  centroid = o + c;
-}
 
 Eigen::Vector3d face_centroid(const Mesh& m, int32_t f) {
   return (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))).transpose() / 3.0;
@@ -160,7 +126,10 @@ ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options,
   for (int32_t c = 0; c < pc.num_clusters; ++c) {
     Cluster& k = planar[size_t(c)];
     k.id = c;
-    fit_plane(mesh, k.faces, k.area, k.n_M, k.p_MC);
+    const PlaneFit plane = fit_plane(mesh.V, mesh.F, k.faces);
+    k.area = plane.area;
+    k.n_M = plane.normal;
+    k.p_MC = plane.centroid;
   }
 
   // shared boundary lengths and per-edge convexity between neighbouring clusters
@@ -222,15 +191,8 @@ ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options,
 
   // table legs: CONVEX non-neighbours on a common plane, found through buckets of quantised
   // normals (cell 0.25) and plane offsets (cell wide enough that no qualifying pair is missed)
-  std::vector<int32_t> group(planar.size());
-  std::iota(group.begin(), group.end(), 0);
-  auto find = [&](int32_t x) {
-    while (group[size_t(x)] != x) {
-      group[size_t(x)] = group[size_t(group[size_t(x)])];
-      x = group[size_t(x)];
-    }
-    return x;
-  };
+  DisjointSets groups(planar.size());
+  auto find = [&](int32_t x) { return groups.find(x); };
   {
     const Eigen::Vector3d centre =
         0.5 * (mesh.V.colwise().minCoeff() + mesh.V.colwise().maxCoeff()).transpose();
@@ -284,7 +246,7 @@ ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options,
                     std::any_of(ci.neighbors.begin(), ci.neighbors.end(),
                                 [&](const ClusterNeighbor& n) { return n.cluster == j; });
                 if (!neighbours) {
-                  group[size_t(find(j))] = find(i);
+                  groups.unite(i, j);
                 }
               }
             }

@@ -11,6 +11,7 @@ add_library(plinth_kernels STATIC
   min_area_rectangle.cpp
   orient_faces.cpp
   planar_clusters.cpp
+  plane_fit.cpp
   polygon_triangulation.cpp
   ray_scene.cpp
   spatial_partition.cpp

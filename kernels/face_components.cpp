@@ -1,21 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "kernels/face_components.h"
 
-#include <numeric>
+#include "kernels/union_find.h"
 
 namespace plinth {
 
 FaceComponents face_components(const FaceAdjacency& adj, int64_t num_faces, bool manifold_only) {
-  // union-find over the faces, lower root wins
-  std::vector<int32_t> parent(static_cast<size_t>(num_faces));
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int32_t x) {
-    while (parent[size_t(x)] != x) {
-      parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-      x = parent[size_t(x)];
-    }
-    return x;
-  };
+  DisjointSets sets(static_cast<size_t>(num_faces));
 
   // join the faces of each edge
   for (size_t e = 0; e < adj.num_edges(); ++e) {
@@ -23,12 +14,8 @@ FaceComponents face_components(const FaceAdjacency& adj, int64_t num_faces, bool
     if (hi - lo < 2 || (manifold_only && hi - lo != 2)) {
       continue;
     }
-    const int32_t a = find(adj.edge_faces[size_t(lo)]);
     for (int64_t q = lo + 1; q < hi; ++q) {
-      const int32_t b = find(adj.edge_faces[size_t(q)]);
-      if (a != b) {
-        parent[size_t(std::max(a, b))] = std::min(a, b);
-      }
+      sets.unite(adj.edge_faces[size_t(lo)], adj.edge_faces[size_t(q)]);
     }
   }
 
@@ -37,7 +24,7 @@ FaceComponents face_components(const FaceAdjacency& adj, int64_t num_faces, bool
   out.component.assign(static_cast<size_t>(num_faces), -1);
   std::vector<int32_t> id(static_cast<size_t>(num_faces), -1);
   for (int32_t f = 0; f < num_faces; ++f) {
-    const int32_t r = find(f);
+    const int32_t r = sets.find(f);
     if (id[size_t(r)] < 0) {
       id[size_t(r)] = out.count++;
     }

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "kernels/spatial_partition.h"
+#include "kernels/union_find.h"
 
 namespace plinth {
 namespace {
@@ -190,7 +191,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
 
   // one cluster per face, with exact moments of the triangle
   std::vector<Cluster> clusters(static_cast<size_t>(nf));
-  std::vector<int32_t> parent(static_cast<size_t>(nf));
+  DisjointSets sets(static_cast<size_t>(nf));
   std::vector<int32_t> next(static_cast<size_t>(nf), -1);             // member lists
   std::vector<Eigen::Vector3d> face_normal(static_cast<size_t>(nf));  // unit, or zero
 
@@ -229,15 +230,8 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       c.n_normals = 1;
     }
     c.head = c.tail = f;
-    parent[size_t(f)] = f;
   }
-  auto find = [&](int32_t x) {
-    while (parent[size_t(x)] != x) {
-      parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-      x = parent[size_t(x)];
-    }
-    return x;
-  };
+  auto find = [&](int32_t x) { return sets.find(x); };
   auto merged_fit = [&](const Cluster& A, const Cluster& B) {
     return fit(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns, inv_t2);
   };
@@ -470,7 +464,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       A.has_normals = has_normals;
       next[size_t(A.tail)] = B.head;
       A.tail = B.tail;
-      parent[size_t(hi_id)] = lo_id;
+      sets.attach(hi_id, lo_id);
       ++version[size_t(lo_id)];
       ++st.merges;
     }

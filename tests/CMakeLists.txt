@@ -24,8 +24,10 @@ add_executable(plinth_tests
   kernels/min_area_rectangle_test.cpp
   kernels/orient_faces_test.cpp
   kernels/planar_clusters_test.cpp
+  kernels/plane_fit_test.cpp
   kernels/ray_scene_test.cpp
   kernels/spatial_partition_test.cpp
+  kernels/union_find_test.cpp
   kernels/polygon_triangulation_test.cpp
   kernels/weld_vertices_test.cpp
 )

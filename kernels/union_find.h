@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
+#include <vector>
+
+namespace plinth {
+
+/// Disjoint sets over ids 0..n-1 where a set's root is its lowest id, so results never depend
+/// on the order of unions. Path halving keeps finds near O(1).
+class DisjointSets {
+ public:
+  explicit DisjointSets(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+
+  /// The root (lowest id) of x's set.
+  int32_t find(int32_t x) {
+    while (parent_[size_t(x)] != x) {
+      parent_[size_t(x)] = parent_[size_t(parent_[size_t(x)])];
+      x = parent_[size_t(x)];
+    }
+    return x;
+  }
+
+  /// Join the sets of a and b; returns the joined set's root.
+  int32_t unite(int32_t a, int32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) {
+      parent_[size_t(std::max(a, b))] = std::min(a, b);
+    }
+    return std::min(a, b);
+  }
+
+  /// Join the set rooted at `child` into the set rooted at `root` (both must be roots).
+  void attach(int32_t child, int32_t root) { parent_[size_t(child)] = root; }
+
+ private:
+  std::vector<int32_t> parent_;
+};
+
+}  // namespace plinth
