@@ -4,7 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
+#include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace plinth {
@@ -98,7 +99,8 @@ bool write_entry(const std::filesystem::path& path, uint64_t key, const PlanarCl
 
   std::error_code ec;
   std::filesystem::create_directories(path.parent_path(), ec);
-  const std::filesystem::path tmp = path.string() + ".tmp";
+  // a temporary of this process's own: concurrent writers of one key never mix their bytes
+  const std::filesystem::path tmp = path.string() + "." + std::to_string(::getpid()) + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary);
     out.write(bytes.data(), std::streamsize(bytes.size()));

@@ -15,7 +15,7 @@ namespace plinth {
 
 /// Bump when planar_clusters can give other clusters for the same input: entries of another
 /// version are stale and rebuilt.
-inline constexpr uint32_t kPlanarClustersVersion = 1;
+inline constexpr uint32_t kPlanarClustersVersion = 2;  // 2: parallel parts
 
 /// What a cache lookup did.
 enum class CacheResult {
