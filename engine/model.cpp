@@ -236,7 +236,6 @@ MeshStats measure_mesh(const Mesh& mesh, const RepairedTopology& topology) {
   const OrientResult& orient = topology.orientation;
   s.vertices = mesh.V.rows();
   s.triangles = mesh.F.rows();
-  s.parts = static_cast<int64_t>(mesh.part_names.size());
   s.components = orient.num_components;
   s.bbox_min = mesh.V.colwise().minCoeff().transpose();
   s.bbox_max = mesh.V.colwise().maxCoeff().transpose();

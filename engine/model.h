@@ -87,7 +87,7 @@ Model load_model(const std::string& source, const LoadOptions& options = {});
 /// Turn a reader's soup into a repaired, measured model (the second half of load_model).
 Model build_model(Soup soup, const std::string& source, const LoadOptions& options);
 
-/// Measure a repaired mesh given its topology.
+/// Measure a repaired mesh given its topology (all but `parts`, which only the file knows).
 MeshStats measure_mesh(const Mesh& mesh, const RepairedTopology& topology);
 
 }  // namespace plinth

@@ -25,13 +25,6 @@ struct RepairReport {
   int64_t flipped_faces = 0;          ///< faces whose winding was reversed
   int64_t orientation_conflicts = 0;  ///< manifold edges no orientation could make agree
   int64_t polygons_split = 0;         ///< file polygons of more than three vertices triangulated
-
-  /// Whether anything was changed or found.
-  bool any() const {
-    return welded_vertices || unreferenced_vertices || degenerate_faces || zero_area_faces ||
-           duplicate_faces || folded_faces || flipped_faces || orientation_conflicts ||
-           polygons_split;
-  }
 };
 
 /// Topology of a repaired mesh, kept for the measurements and later stages.
