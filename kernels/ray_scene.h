@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <span>
+#include <vector>
 
 #include "kernels/mesh_types.h"
 
@@ -38,8 +40,45 @@ class RayScene {
   Hit intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                 double t_max = std::numeric_limits<double>::infinity()) const;
 
+  /// A ray of a batch: origin + t dir for t in [0, t_max], single precision as Embree takes it.
+  struct Ray {
+    Eigen::Vector3f origin = Eigen::Vector3f::Zero();
+    Eigen::Vector3f dir = Eigen::Vector3f::UnitZ();
+    float t_max = std::numeric_limits<float>::infinity();
+  };
+  /// The closest hit of a batch ray.
+  struct BatchHit {
+    int32_t face = -1;  ///< -1 for a miss
+    float t = std::numeric_limits<float>::infinity();
+  };
+
+  /// Closest hits of many rays at once, traced 16 at a time (rtcIntersect16); hits.size() must
+  /// equal rays.size().
+  void intersect(std::span<const Ray> rays, std::span<BatchHit> hits) const;
+
+  /// Every face the ray origin + t dir crosses for t in (0, t_max], nearest first (repeated
+  /// closest-hit queries, each starting just past the last hit); at most max_hits of them.
+  void all_hits(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
+                int max_hits, std::vector<int32_t>& faces) const;
+
+  /// The point of the surface closest to a query point.
+  struct Closest {
+    int32_t face = -1;  ///< -1 when no face is within the radius
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    double distance = std::numeric_limits<double>::infinity();
+  };
+
+  /// The closest point of the mesh to p within `radius` (an Embree point query).
+  Closest closest_point(const Eigen::Vector3d& p, double radius) const;
+
  private:
   RTCScene scene_ = nullptr;
+  const float* vertices_ = nullptr;    // Embree's vertex buffer, 3 floats per vertex
+  const unsigned* indices_ = nullptr;  // Embree's index buffer, 3 per triangle
 };
+
+/// The point of triangle (a, b, c) closest to p (by its Voronoi regions).
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 }  // namespace plinth
