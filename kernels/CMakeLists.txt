@@ -7,6 +7,7 @@ add_library(plinth_kernels STATIC
   face_components.cpp
   grid_triangulation.cpp
   lzf_decompress.cpp
+  mesh_collision.cpp
   mesh_integrals.cpp
   min_area_rectangle.cpp
   orient_faces.cpp
@@ -18,5 +19,5 @@ add_library(plinth_kernels STATIC
   weld_vertices.cpp
 )
 target_include_directories(plinth_kernels PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree TBB::tbb
+target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree fcl TBB::tbb
                       plinth_warnings)

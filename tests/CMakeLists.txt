@@ -20,6 +20,7 @@ add_executable(plinth_tests
   kernels/face_components_test.cpp
   kernels/grid_triangulation_test.cpp
   kernels/lzf_decompress_test.cpp
+  kernels/mesh_collision_test.cpp
   kernels/mesh_integrals_test.cpp
   kernels/min_area_rectangle_test.cpp
   kernels/orient_faces_test.cpp
