@@ -2,6 +2,7 @@
 # models, sweeps or the command line.
 add_library(plinth_kernels STATIC
   cluster_bounds.cpp
+  cluster_samples.cpp
   convex_hull_2d.cpp
   face_adjacency.cpp
   face_components.cpp
@@ -13,6 +14,7 @@ add_library(plinth_kernels STATIC
   orient_faces.cpp
   planar_clusters.cpp
   plane_fit.cpp
+  polygon_margin.cpp
   polygon_triangulation.cpp
   ray_scene.cpp
   spatial_partition.cpp

@@ -15,6 +15,7 @@ add_executable(plinth_tests
   engine/repair_test.cpp
   engine/shared_datasets_test.cpp
   kernels/cluster_bounds_test.cpp
+  kernels/cluster_samples_test.cpp
   kernels/convex_hull_2d_test.cpp
   kernels/face_adjacency_test.cpp
   kernels/face_components_test.cpp
@@ -29,6 +30,7 @@ add_executable(plinth_tests
   kernels/ray_scene_test.cpp
   kernels/spatial_partition_test.cpp
   kernels/union_find_test.cpp
+  kernels/polygon_margin_test.cpp
   kernels/polygon_triangulation_test.cpp
   kernels/weld_vertices_test.cpp
 )

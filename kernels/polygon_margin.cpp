@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "kernels/polygon_margin.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace plinth {
+
+namespace {
+
+// distance from q to the segment [a, b]
+double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                        const Eigen::Vector2d& q) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - q).norm();
+}
+
+}  // namespace
+
+double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon,
+                             const Eigen::Vector2d& q) {
+  const size_t n = polygon.size();
+  if (n == 0) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  if (n == 1) {
+    return -(polygon[0] - q).norm();
+  }
+  if (n == 2) {
+    return -segment_distance(polygon[0], polygon[1], q);
+  }
+  // inside: every edge has q on its left; the margin is the nearest edge line's distance
+  bool inside = true;
+  double nearest_line = std::numeric_limits<double>::infinity();
+  double nearest_edge = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < n; ++k) {
+    const Eigen::Vector2d& a = polygon[k];
+    const Eigen::Vector2d& b = polygon[(k + 1) % n];
+    const Eigen::Vector2d ab = b - a;
+    const double len = ab.norm();
+    if (!(len > 0)) {
+      continue;
+    }
+    const double left = (ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x())) / len;
+    inside = inside && left >= 0;
+    nearest_line = std::min(nearest_line, left);
+    nearest_edge = std::min(nearest_edge, segment_distance(a, b, q));
+  }
+  return inside ? nearest_line : -nearest_edge;
+}
+
+}  // namespace plinth

@@ -1,0 +1,14 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace plinth {
+
+/// Signed distance from q to the boundary of a convex polygon (corners counter-clockwise, as
+/// convex_hull_2d gives them): positive inside, negative outside. A polygon of two corners is a
+/// segment and of one a point (never positive); an empty one gives -infinity.
+double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& q);
+
+}  // namespace plinth
