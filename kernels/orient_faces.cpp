@@ -2,6 +2,7 @@
 #include "kernels/orient_faces.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <utility>
 
 namespace plinth {
@@ -22,6 +23,28 @@ int edge_direction(const MatX3i& F, int32_t f, int32_t a, int32_t b) {
 
 void reverse_face(MatX3i& F, int32_t f) { std::swap(F(f, 1), F(f, 2)); }
 
+// whether the ray p + t d (t > 0) crosses triangle (a, b, c) (Möller and Trumbore)
+bool ray_crosses(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
+                 const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a;
+  const Eigen::Vector3d q = d.cross(e2);
+  const double det = e1.dot(q);
+  if (std::abs(det) < 1e-300) {
+    return false;
+  }
+  const Eigen::Vector3d s = p - a;
+  const double u = s.dot(q) / det;
+  if (u < 0 || u > 1) {
+    return false;
+  }
+  const Eigen::Vector3d r = s.cross(e1);
+  const double v = d.dot(r) / det;
+  if (v < 0 || u + v > 1) {
+    return false;
+  }
+  return e2.dot(r) / det > 0;
+}
+
 }  // namespace
 
 OrientResult orient_faces(const MatX3d& V, MatX3i& F, const FaceAdjacency& adj) {
@@ -31,6 +54,7 @@ OrientResult orient_faces(const MatX3d& V, MatX3i& F, const FaceAdjacency& adj) 
   std::vector<uint8_t> flip(size_t(nf), 0);  // reversal chosen by the walk, relative to input
   std::vector<int32_t> queue;
   std::vector<int32_t> members;
+  std::vector<int32_t> inverted;  // closed components enclosing negative volume
 
   for (int32_t seed = 0; seed < nf; ++seed) {
     if (out.component[size_t(seed)] >= 0) {
@@ -95,13 +119,50 @@ OrientResult orient_faces(const MatX3d& V, MatX3i& F, const FaceAdjacency& adj) 
         six_volume += flip[size_t(f)] ? -s : s;
       }
       if (six_volume < 0.0) {
-        for (int32_t f : members) {
-          flip[size_t(f)] ^= 1;
-        }
+        inverted.push_back(c);
       }
     }
     out.component_closed.push_back(closed ? 1 : 0);
     out.conflicts += conflicts;
+  }
+
+  // an inverted closed component is turned outward unless it lies inside another closed one:
+  // then it is a cavity, wound inward on purpose (odd crossings of the other's faces along a
+  // skew ray from one of its vertices, after a bounding-box check)
+  if (!inverted.empty()) {
+    std::vector<Eigen::AlignedBox3d> boxes(size_t(out.num_components));
+    std::vector<std::vector<int32_t>> faces_of(size_t(out.num_components));
+    for (int32_t f = 0; f < nf; ++f) {
+      const int32_t c = out.component[size_t(f)];
+      faces_of[size_t(c)].push_back(f);
+      for (int k = 0; k < 3; ++k) {
+        boxes[size_t(c)].extend(V.row(F(f, k)).transpose());
+      }
+    }
+    const Eigen::Vector3d dir(0.5773, 0.5774, 0.5775);
+    for (const int32_t c : inverted) {
+      const Eigen::Vector3d p = V.row(F(faces_of[size_t(c)][0], 0)).transpose();
+      bool nested = false;
+      for (int32_t d = 0; d < out.num_components && !nested; ++d) {
+        if (d == c || !out.component_closed[size_t(d)] ||
+            !boxes[size_t(d)].contains(boxes[size_t(c)])) {
+          continue;
+        }
+        int crossings = 0;
+        for (const int32_t f : faces_of[size_t(d)]) {
+          crossings += ray_crosses(p, dir, V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(),
+                                   V.row(F(f, 2)).transpose())
+                           ? 1
+                           : 0;
+        }
+        nested = crossings % 2 == 1;
+      }
+      if (!nested) {
+        for (const int32_t f : faces_of[size_t(c)]) {
+          flip[size_t(f)] ^= 1;
+        }
+      }
+    }
   }
 
   // apply the reversals

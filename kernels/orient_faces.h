@@ -25,7 +25,8 @@ struct OrientResult {
 /// fixes each neighbour so the shared edge runs opposite ways in the two faces; the walk's
 /// result or its mirror is kept, whichever reverses fewer faces. A component that cannot be
 /// oriented (a Möbius strip) keeps `conflicts`. A closed component whose signed volume is
-/// negative is then reversed whole, so its normals point out.
+/// negative is then reversed whole, so its normals point out, unless it lies inside another
+/// closed component: then it bounds a cavity and keeps its inward winding.
 ///
 /// V: #V by 3 positions; F: #F by 3 indices, rewritten in place; adj: face_adjacency(F).
 /// Reversing a face swaps its last two indices, which leaves its edge ids as a set unchanged.

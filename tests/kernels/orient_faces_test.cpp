@@ -42,6 +42,33 @@ TEST(OrientFaces, TurnsAnInsideOutCubeOutward) {
   EXPECT_NEAR(mesh_integrals(V, F).signed_volume, 1.0, 1e-12);
 }
 
+TEST(OrientFaces, ACavityKeepsItsInwardWindingAnInvertedOuterShellIsTurned) {
+  // a unit cube around an inward-wound cube of half the size: a hollow solid
+  MatX3d Vo, Vi;
+  MatX3i Fo, Fi;
+  test::unit_cube(Vo, Fo);
+  test::unit_cube(Vi, Fi);
+  Vi = (Vi.array() * 0.5 + 0.25).matrix();
+  for (int f = 0; f < 12; ++f) {
+    flip(Fi, f);
+  }
+  MatX3d V(16, 3);
+  V << Vo, Vi;
+  MatX3i F(24, 3);
+  F << Fo, (Fi.array() + 8).matrix();
+  MatX3i G = F;
+  OrientResult r = orient_faces(V, G, face_adjacency(G, V.rows()));
+  EXPECT_EQ(r.flipped, 0);
+  EXPECT_NEAR(mesh_integrals(V, G).signed_volume, 1.0 - 0.125, 1e-12);
+  // the whole file inside out: the outer shell is turned, the cavity (now outward) is kept
+  for (int f = 0; f < 24; ++f) {
+    flip(F, f);
+  }
+  r = orient_faces(V, F, face_adjacency(F, V.rows()));
+  EXPECT_EQ(r.flipped, 12);
+  EXPECT_NEAR(mesh_integrals(V, F).signed_volume, 1.0 + 0.125, 1e-12);
+}
+
 TEST(OrientFaces, OpenSheetKeepsItsMajorityWinding) {
   // a strip of four triangles, the third flipped
   MatX3d V(6, 3);
