@@ -163,6 +163,17 @@ void build_tilted_plane(const Params& p, MatX3d& V, MatX3i& F) {
   V.col(2).array() -= V.col(2).minCoeff();
 }
 
+void build_wall_ledge(const Params& p, MatX3d& V, MatX3i& F) {
+  // a wall in the xz plane (y in [0, wall]) with a ledge along its whole width sticking out
+  // towards -y, its top at `ledge_height`: the top is concave at the wall, convex at the front
+  const double w = p.at("width"), t = p.at("wall"), h = p.at("height");
+  const double d = p.at("ledge_depth"), lt = p.at("ledge_thickness"), lh = p.at("ledge_height");
+  if (!(lt < lh && lh < h)) {
+    throw std::invalid_argument("need ledge_thickness < ledge_height < height");
+  }
+  box_union({box(-w / 2, 0, 0, w / 2, t, h), box(-w / 2, -d, lh - lt, w / 2, 0, lh)}, V, F);
+}
+
 void build_mug(const Params& p, MatX3d& V, MatX3i& F) {
   // a thick-walled cup (surface of revolution) with a square-section handle: genus 1
   const double r = p.at("radius"), h = p.at("height"), w = p.at("wall"), fb = p.at("bottom");
@@ -310,6 +321,15 @@ const std::vector<Entry>& registry() {
         "square plate with a square hole through its centre (genus 1)",
         {{"size", 0.3}, {"hole", 0.1}, {"thickness", 0.02}}},
        build_plate_with_hole},
+      {{"wall_ledge",
+        "wall along x with a ledge along its width, sticking out towards -y",
+        {{"width", 0.6},
+         {"wall", 0.05},
+         {"height", 0.6},
+         {"ledge_depth", 0.05},
+         {"ledge_thickness", 0.02},
+         {"ledge_height", 0.3}}},
+       build_wall_ledge},
       {{"tilted_plane",
         "thin slab turned by `angle` degrees about x, lowest point on z = 0",
         {{"x", 0.6}, {"y", 0.4}, {"thickness", 0.01}, {"angle", 15}}},

@@ -43,6 +43,9 @@ const Expect kExpected[] = {
     {"shelf", 2 * 0.02 * 0.3 * 1.2 + 4 * 0.76 * 0.3 * 0.02, -1, 3},
     {"plate_with_hole", (0.09 - 0.01) * 0.02, 2 * 0.08 + 4 * 0.3 * 0.02 + 4 * 0.1 * 0.02, 1},
     {"tilted_plane", 0.6 * 0.4 * 0.01, 2 * (0.24 + 0.006 + 0.004), 0},
+    // a 0.6 x 0.05 x 0.6 wall and a 0.6 x 0.05 x 0.02 ledge on its front
+    {"wall_ledge", 0.6 * 0.05 * 0.6 + 0.6 * 0.05 * 0.02,
+     2 * (0.6 * 0.05 + 0.6 * 0.6 + 0.05 * 0.6) + 2 * 0.6 * 0.05 + 2 * 0.05 * 0.02, 0},
 };
 
 TEST(GeneratedModels, VolumesAreasAndGenusMatchTheirFormulas) {
