@@ -6,6 +6,7 @@ add_library(plinth_engine STATIC
   file_bytes.cpp
   model.cpp
   model_summary.cpp
+  placement.cpp
   process_memory.cpp
   read_assimp.cpp
   read_off.cpp

@@ -1,0 +1,572 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/placement.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "engine/error.h"
+#include "kernels/convex_hull_2d.h"
+#include "kernels/face_adjacency.h"
+#include "kernels/face_components.h"
+#include "kernels/polygon_margin.h"
+
+namespace plinth {
+
+const char* placement_test_name(PlacementTest t) {
+  switch (t) {
+    case PlacementTest::kConvexity:
+      return "convexity";
+    case PlacementTest::kInclusion:
+      return "inclusion";
+    case PlacementTest::kStability:
+      return "stability";
+    case PlacementTest::kCollision:
+      return "collision";
+  }
+  return "?";
+}
+
+const char* placement_kind_name(PlacementKind k) {
+  return k == PlacementKind::kHang ? "hang" : "rest";
+}
+
+// ---- PlacementModel ----
+
+PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
+    : model_(std::move(model)),
+      clusters_(std::move(clusters)),
+      rays_(model_.mesh.V, model_.mesh.F),
+      collision_(model_.mesh.V, model_.mesh.F) {
+  const Mesh& mesh = model_.mesh;
+  const int64_t nf = mesh.F.rows();
+
+  // closed components (every edge shared by exactly two of its faces): the parity test's solids
+  const FaceAdjacency adjacency = face_adjacency(mesh.F, mesh.V.rows());
+  const FaceComponents components = face_components(adjacency, nf, true);
+  const std::vector<int32_t>& component = components.component;
+  std::vector<uint8_t> closed(size_t(components.count), 1);
+  for (size_t e = 0; e < adjacency.num_edges(); ++e) {
+    if (adjacency.edge_valence(e) != 2) {
+      for (int64_t k = adjacency.edge_face_offsets[e]; k < adjacency.edge_face_offsets[e + 1];
+           ++k) {
+        closed[size_t(component[size_t(adjacency.edge_faces[size_t(k)])])] = 0;
+      }
+    }
+  }
+  face_closed_.resize(size_t(nf));
+  for (int64_t f = 0; f < nf; ++f) {
+    face_closed_[size_t(f)] = closed[size_t(component[size_t(f)])];
+  }
+
+  const size_t nc = clusters_.clusters.size();
+  sample_once_ = std::make_unique<std::once_flag[]>(nc);
+  samples_.resize(nc);
+  without_.resize(nc);
+}
+
+PlaneFrame PlacementModel::plane(int32_t c) const {
+  const Cluster& k = clusters_.clusters[size_t(c)];
+  return PlaneFrame{k.p_MC, k.u_M, k.w_M, k.n_M};
+}
+
+const std::vector<SurfaceSample>& PlacementModel::samples(int32_t c) const {
+  std::call_once(sample_once_[size_t(c)], [&] {
+    // about 128 grid points over the cluster's area, and up to 128 boundary vertices
+    const Cluster& k = clusters_.clusters[size_t(c)];
+    const double spacing = std::max(std::sqrt(k.area / 128.0), 1e-5);
+    samples_[size_t(c)] =
+        cluster_samples(model_.mesh.V, model_.mesh.F, k.faces, plane(c), spacing, 128, 1e-6);
+  });
+  return samples_[size_t(c)];
+}
+
+bool PlacementModel::inside_solid(const Eigen::Vector3d& p) const {
+  if (std::none_of(face_closed_.begin(), face_closed_.end(), [](uint8_t c) { return c != 0; })) {
+    return false;
+  }
+  // along three skew directions, the first face of a closed part: seen from behind (its outward
+  // normal along the ray) means p is inside; two votes of three decide
+  static const std::array<Eigen::Vector3d, 3> directions = {
+      Eigen::Vector3d(0.5773, 0.5774, 0.5775), Eigen::Vector3d(-0.6181, 0.3337, 0.7119),
+      Eigen::Vector3d(0.2113, -0.8719, -0.4417)};
+  const MatX3d& V = model_.mesh.V;
+  const MatX3i& F = model_.mesh.F;
+  std::vector<int32_t> faces;
+  int votes = 0;
+  for (const Eigen::Vector3d& d : directions) {
+    rays_.all_hits(p, d, std::numeric_limits<double>::infinity(), 4096, faces);
+    for (const int32_t f : faces) {
+      if (!face_closed_[size_t(f)]) {
+        continue;
+      }
+      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+      votes += (b - a).cross(c - a).dot(d) > 0 ? 1 : 0;
+      break;
+    }
+  }
+  return votes >= 2;
+}
+
+const CollisionMesh& PlacementModel::without_cluster(int32_t c) const {
+  const std::lock_guard<std::mutex> lock(without_mutex_);
+  std::unique_ptr<CollisionMesh>& slot = without_[size_t(c)];
+  if (!slot) {
+    std::vector<int32_t> faces;
+    faces.reserve(size_t(model_.mesh.F.rows()));
+    for (int32_t f = 0; f < int32_t(model_.mesh.F.rows()); ++f) {
+      if (clusters_.face_cluster[size_t(f)] != c) {
+        faces.push_back(f);
+      }
+    }
+    slot = std::make_unique<CollisionMesh>(model_.mesh.V, model_.mesh.F, faces);
+  }
+  return *slot;
+}
+
+// ---- the search ----
+
+namespace {
+
+// Theorem 1: the object-environment convexity pairs that can keep contact
+bool applicable(Convexity object, Convexity env) {
+  const bool cc_o = object == Convexity::kConcave, cc_e = env == Convexity::kConcave;
+  const bool nc_o = object == Convexity::kNotClassified, nc_e = env == Convexity::kNotClassified;
+  return !((cc_o && cc_e) || (nc_o && cc_e) || (cc_o && nc_e));
+}
+
+// which inclusion Theorem 2 demands of a pair
+struct InclusionRule {
+  bool object_in_env = false;  // CV ⊂ CC, CV ⊂ NC (and CV-CV with full support)
+  bool env_in_object = false;  // CC ⊃ CV, NC ⊃ CV
+  bool either = false;         // NC-NC: one of the two
+};
+
+InclusionRule inclusion_rule(Convexity object, Convexity env, bool full_support) {
+  const bool cv_o = object == Convexity::kConvex, cv_e = env == Convexity::kConvex;
+  InclusionRule r;
+  if (cv_o && cv_e) {
+    r.object_in_env = full_support;
+  } else if (cv_o) {
+    r.object_in_env = true;  // CV-CC, CV-NC
+  } else if (cv_e) {
+    r.env_in_object = true;  // CC-CV, NC-CV
+  } else {
+    r.either = true;  // NC-NC
+  }
+  return r;
+}
+
+// one candidate pose
+struct Candidate {
+  int32_t object_cluster;
+  int32_t env_cluster;
+  bool at_click;
+  int yaw_index;
+  double yaw;
+  Eigen::Vector3d p_WT;  // where the object cluster's CoG goes
+  double click_distance;
+  double object_area;
+};
+
+// what the tests found for a candidate
+struct Outcome {
+  bool feasible = false;
+  PlacementTest rejected_by = PlacementTest::kConvexity;
+  Placement placement;
+};
+
+// a ray sample on the common plane and what its two rays found
+struct RaySample {
+  Eigen::Vector2d p_E;     // in the environment cluster's plane coordinates (u, w about CoG)
+  bool from_object;        // one of the object cluster's own samples
+  double z_object = 0;     // object surface height along n_E (known for object samples)
+  bool on_env = false;     // the downward ray's first hit is the environment cluster
+  bool on_object = false;  // the upward ray's first hit is the object cluster
+  double z_env = 0;        // environment surface height along n_E
+};
+
+// the object's pose for a candidate: its cluster's normal against n_E, turned by yaw, its
+// cluster's CoG on the target
+Eigen::Isometry3d candidate_pose(const Cluster& o, const Eigen::Vector3d& n_E, const Candidate& c) {
+  const Eigen::Quaterniond q_align = Eigen::Quaterniond::FromTwoVectors(o.n_M, -n_E);
+  const Eigen::Matrix3d R_WO =
+      Eigen::AngleAxisd(c.yaw, n_E).toRotationMatrix() * q_align.toRotationMatrix();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = R_WO;
+  X_WO.translation() = c.p_WT - R_WO * o.p_MC;
+  return X_WO;
+}
+
+Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const Candidate& c,
+                 const PlacementOptions& options, const Eigen::Vector3d& up_W) {
+  Outcome out;
+  const Cluster& o = object.clusters().clusters[size_t(c.object_cluster)];
+  const Cluster& e = env.clusters().clusters[size_t(c.env_cluster)];
+  const Eigen::Vector3d& n_E = e.n_M;
+
+  // convexity (Theorem 1)
+  if (!applicable(o.convexity, e.convexity)) {
+    out.rejected_by = PlacementTest::kConvexity;
+    return out;
+  }
+
+  // the support must face up within the friction cone
+  const double cos_slope = n_E.dot(up_W);
+  if (!(cos_slope > 0) ||
+      std::sqrt(std::max(0.0, 1.0 - cos_slope * cos_slope)) > options.friction * cos_slope) {
+    out.rejected_by = PlacementTest::kStability;
+    return out;
+  }
+
+  const Eigen::Isometry3d X_WO = candidate_pose(o, n_E, c);
+  const Eigen::Isometry3d X_OW = X_WO.inverse();
+  const InclusionRule rule = inclusion_rule(o.convexity, e.convexity, options.full_support);
+  const double h = options.ray_window;
+
+  // the object cluster's samples on the common plane, in the environment cluster's coordinates
+  std::vector<RaySample> samples;
+  const std::vector<SurfaceSample>& object_samples = object.samples(c.object_cluster);
+  samples.reserve(object_samples.size() + 256);
+  const PlaneFrame plane_O = object.plane(c.object_cluster);
+  for (const SurfaceSample& s : object_samples) {
+    const Eigen::Vector3d p_W =
+        X_WO * (plane_O.origin + s.uw.x() * plane_O.u + s.uw.y() * plane_O.w);
+    const Eigen::Vector3d d = p_W - e.p_MC;
+    RaySample r;
+    r.p_E = Eigen::Vector2d(d.dot(e.u_M), d.dot(e.w_M));
+    r.from_object = true;
+    r.on_object = true;
+    r.z_object = -s.offset;
+    samples.push_back(r);
+  }
+  const size_t n_object = samples.size();
+
+  // the environment grid: inside the environment cluster's rectangle, over the object's
+  // footprint; across the whole width where the environment must lie within the object
+  const Rectangle2d& rect = e.rectangle;
+  const bool long_first = rect.size.x() >= rect.size.y();
+  const Eigen::Vector2d A = long_first ? rect.axis : Eigen::Vector2d(-rect.axis.y(), rect.axis.x());
+  const Eigen::Vector2d B(-A.y(), A.x());
+  const double half_a = 0.5 * (long_first ? rect.size.x() : rect.size.y());
+  const double half_b = 0.5 * (long_first ? rect.size.y() : rect.size.x());
+  double a_lo = std::numeric_limits<double>::infinity(), a_hi = -a_lo, b_lo = a_lo, b_hi = -a_lo;
+  for (size_t k = 0; k < n_object; ++k) {
+    const Eigen::Vector2d q = samples[k].p_E - rect.center;
+    a_lo = std::min(a_lo, q.dot(A));
+    a_hi = std::max(a_hi, q.dot(A));
+    b_lo = std::min(b_lo, q.dot(B));
+    b_hi = std::max(b_hi, q.dot(B));
+  }
+  const bool env_side = rule.env_in_object || rule.either;
+  if (n_object > 0) {
+    const double spacing = std::max(std::min(a_hi - a_lo, b_hi - b_lo) / 12.0, 5e-4);
+    const double ga_lo = std::max(a_lo, -half_a), ga_hi = std::min(a_hi, half_a);
+    const double gb_lo = env_side ? -half_b : std::max(b_lo, -half_b);
+    const double gb_hi = env_side ? half_b : std::min(b_hi, half_b);
+    if (ga_lo <= ga_hi && gb_lo <= gb_hi) {
+      const int na = std::clamp(int(std::ceil((ga_hi - ga_lo) / spacing)) + 1, 2, 24);
+      const int nb = std::clamp(int(std::ceil((gb_hi - gb_lo) / spacing)) + 1, 2, 48);
+      for (int i = 0; i < na; ++i) {
+        for (int j = 0; j < nb; ++j) {
+          // nodes a hair inside the range ends
+          const double ta = (i + 0.5) / na, tb = (j + 0.5) / nb;
+          const double a = ga_lo + ta * (ga_hi - ga_lo), b = gb_lo + tb * (gb_hi - gb_lo);
+          RaySample r;
+          r.p_E = rect.center + a * A + b * B;
+          r.from_object = false;
+          samples.push_back(r);
+        }
+      }
+    }
+  }
+
+  // rays: down onto the environment for every sample, up onto the object for the grid's
+  std::vector<RayScene::Ray> down(samples.size()), upward(samples.size() - n_object);
+  auto on_plane = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector3d(e.p_MC + p.x() * e.u_M + p.y() * e.w_M);
+  };
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const Eigen::Vector3d p_W = on_plane(samples[k].p_E);
+    down[k] = {(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)};
+    if (k >= n_object) {
+      upward[k - n_object] = {(X_OW * (p_W - h * n_E)).cast<float>(),
+                              (X_OW.linear() * n_E).cast<float>(), float(2 * h)};
+    }
+  }
+  std::vector<RayScene::BatchHit> down_hits(down.size()), up_hits(upward.size());
+  env.rays().intersect(down, down_hits);
+  object.rays().intersect(upward, up_hits);
+  const std::vector<int32_t>& env_face_cluster = env.clusters().face_cluster;
+  const std::vector<int32_t>& object_face_cluster = object.clusters().face_cluster;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    RaySample& r = samples[k];
+    if (down_hits[k].face >= 0 && env_face_cluster[size_t(down_hits[k].face)] == e.id) {
+      r.on_env = true;
+      r.z_env = h - double(down_hits[k].t);
+    }
+    if (k >= n_object) {
+      const RayScene::BatchHit& up = up_hits[k - n_object];
+      if (up.face >= 0 && object_face_cluster[size_t(up.face)] == o.id) {
+        r.on_object = true;
+        r.z_object = -h + double(up.t);
+      }
+    }
+  }
+
+  // inclusion (Theorem 2): every sample of the contained side lands on the other cluster; the
+  // environment side only across the middle of the object's footprint along its long axis
+  auto object_in_env = [&] {
+    return std::all_of(samples.begin(), samples.end(),
+                       [](const RaySample& r) { return !r.on_object || r.on_env; });
+  };
+  auto env_in_object = [&] {
+    const double mid_lo = a_lo + 0.1 * (a_hi - a_lo), mid_hi = a_hi - 0.1 * (a_hi - a_lo);
+    int tested = 0;
+    for (size_t k = n_object; k < samples.size(); ++k) {
+      const RaySample& r = samples[k];
+      const double a = (r.p_E - rect.center).dot(A);
+      if (r.on_env && a >= mid_lo && a <= mid_hi) {
+        ++tested;
+        if (!r.on_object) {
+          return false;
+        }
+      }
+    }
+    return tested > 0;
+  };
+  const bool included = (rule.object_in_env ? object_in_env() : true) &&
+                        (rule.env_in_object ? env_in_object() : true) &&
+                        (rule.either ? object_in_env() || env_in_object() : true);
+  if (!included) {
+    out.rejected_by = PlacementTest::kInclusion;
+    return out;
+  }
+
+  // support: the samples on both clusters; the touching lift; their convex hull
+  std::vector<Eigen::Vector2d> support;
+  double lift = -std::numeric_limits<double>::infinity();
+  for (const RaySample& r : samples) {
+    if (r.on_env && r.on_object) {
+      support.push_back(r.p_E);
+      lift = std::max(lift, r.z_env - r.z_object);
+    }
+  }
+  if (support.empty()) {
+    out.rejected_by = PlacementTest::kStability;
+    return out;
+  }
+  const std::vector<Eigen::Vector2d> hull = convex_hull_2d(std::move(support));
+
+  // stability: the gravity line through the CoG meets the common plane above it (hanging), or
+  // inside the support hull (Algorithm 1)
+  const Eigen::Vector3d g_W = -up_W;
+  const Eigen::Vector3d p_WG = X_WO * object.model().centroid();
+  const double t = (c.p_WT - p_WG).dot(n_E) / g_W.dot(n_E);
+  const Eigen::Vector3d p_WQ = p_WG + t * g_W;
+  const Eigen::Vector3d d_Q = p_WQ - e.p_MC;
+  const double margin =
+      convex_polygon_margin(hull, Eigen::Vector2d(d_Q.dot(e.u_M), d_Q.dot(e.w_M)));
+  const PlacementKind kind = t < 0 ? PlacementKind::kHang : PlacementKind::kRest;
+  if (kind == PlacementKind::kRest && margin < options.min_margin - 1e-9) {
+    out.rejected_by = PlacementTest::kStability;
+    return out;
+  }
+
+  // collision: the touching pose lifted by the margin, then the parity test for an object
+  // wholly inside a closed part of the environment
+  Eigen::Isometry3d X_WO_touch = X_WO;
+  X_WO_touch.translation() += lift * n_E;
+  Eigen::Isometry3d X_WO_lifted = X_WO_touch;
+  X_WO_lifted.translation() += options.lift_margin * n_E;
+  if (meshes_collide(object.collision(), X_WO_lifted, env.collision(),
+                     Eigen::Isometry3d::Identity())) {
+    out.rejected_by = PlacementTest::kCollision;
+    return out;
+  }
+  const Eigen::Vector3d p_WV = X_WO_lifted * object.model().mesh.V.row(0).transpose();
+  if (env.inside_solid(p_WV)) {
+    out.rejected_by = PlacementTest::kCollision;
+    return out;
+  }
+
+  out.feasible = true;
+  Placement& p = out.placement;
+  p.X_WO = X_WO_touch;
+  p.object_cluster = o.id;
+  p.env_cluster = e.id;
+  p.kind = kind;
+  p.at_click = c.at_click;
+  p.yaw = c.yaw;
+  p.margin = margin;
+  p.click_distance = c.click_distance;
+  p.clearance = mesh_distance(object.collision(), X_WO_lifted, env.without_cluster(e.id),
+                              Eigen::Isometry3d::Identity());
+  return out;
+}
+
+std::string format_point(const Eigen::Vector3d& p) {
+  std::ostringstream s;
+  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return s.str();
+}
+
+}  // namespace
+
+PlacementResult place(const PlacementModel& object, const PlacementModel& env,
+                      const Eigen::Vector3d& p_WClick, const PlacementOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  PlacementResult result;
+  if (options.yaw_steps < 1) {
+    throw std::invalid_argument("yaw steps must be at least 1");
+  }
+  if (!(options.gravity_W.norm() > 0) || !options.gravity_W.allFinite()) {
+    throw std::invalid_argument("gravity must be a non-zero, finite vector");
+  }
+  const Eigen::Vector3d up_W = -options.gravity_W.normalized();
+  const std::vector<Cluster>& env_clusters = env.clusters().clusters;
+  const std::vector<Cluster>& object_clusters = object.clusters().clusters;
+
+  // the environment's surface at the click, and its cluster
+  if (!p_WClick.allFinite()) {
+    throw InputError(env.model().source, "the click " + format_point(p_WClick) + " is not finite");
+  }
+  const RayScene::Closest at = env.rays().closest_point(p_WClick, options.click_tolerance);
+  if (at.face < 0) {
+    throw InputError(env.model().source, "the click " + format_point(p_WClick) +
+                                             " is farther than " +
+                                             std::to_string(options.click_tolerance) +
+                                             " m from the environment's surface");
+  }
+  result.p_WK = at.p;
+  result.click_cluster = env.clusters().face_cluster[size_t(at.face)];
+  result.env_clusters.push_back(result.click_cluster);
+  // and the clusters near it: distance to the cluster's plane and hull
+  if (options.click_radius > 0) {
+    for (const Cluster& k : env_clusters) {
+      if (k.id == result.click_cluster || !k.contact) {
+        continue;
+      }
+      const Eigen::Vector3d d = p_WClick - k.p_MC;
+      const double off = d.dot(k.n_M);
+      const double in_plane = std::max(
+          0.0, -convex_polygon_margin(k.hull, Eigen::Vector2d(d.dot(k.u_M), d.dot(k.w_M))));
+      if (std::hypot(off, in_plane) <= options.click_radius) {
+        result.env_clusters.push_back(k.id);
+      }
+    }
+  }
+
+  // the object's contact clusters: under the given points, or all large enough ones
+  if (!options.contact_points_O.empty()) {
+    for (const Eigen::Vector3d& p_O : options.contact_points_O) {
+      const RayScene::Closest hit = object.rays().closest_point(p_O, options.contact_tolerance);
+      if (hit.face < 0) {
+        throw InputError(object.model().source, "the contact point " + format_point(p_O) +
+                                                    " is farther than " +
+                                                    std::to_string(options.contact_tolerance) +
+                                                    " m from the object's surface");
+      }
+      result.object_clusters.push_back(object.clusters().face_cluster[size_t(hit.face)]);
+    }
+    std::sort(result.object_clusters.begin(), result.object_clusters.end());
+    result.object_clusters.erase(
+        std::unique(result.object_clusters.begin(), result.object_clusters.end()),
+        result.object_clusters.end());
+  } else {
+    for (const Cluster& k : object_clusters) {
+      if (k.contact) {
+        result.object_clusters.push_back(k.id);
+      }
+    }
+  }
+
+  // candidates: each pair, the object cluster's CoG on the projected click and on the ECoG,
+  // turned about the normal in yaw_steps
+  std::vector<Candidate> candidates;
+  for (const int32_t e : result.env_clusters) {
+    const Cluster& ke = env_clusters[size_t(e)];
+    const Eigen::Vector3d p_WClickOnPlane = p_WClick - (p_WClick - ke.p_MC).dot(ke.n_M) * ke.n_M;
+    std::vector<std::pair<bool, Eigen::Vector3d>> targets = {{true, p_WClickOnPlane}};
+    if ((ke.p_MC - p_WClickOnPlane).norm() > 1e-9) {
+      targets.emplace_back(false, ke.p_MC);
+    }
+    for (const int32_t o : result.object_clusters) {
+      for (const auto& [at_click, p_WT] : targets) {
+        for (int k = 0; k < options.yaw_steps; ++k) {
+          candidates.push_back({o, e, at_click, k, 2 * std::numbers::pi * k / options.yaw_steps,
+                                p_WT, (p_WT - p_WClick).norm(), object_clusters[size_t(o)].area});
+        }
+      }
+    }
+  }
+  result.candidates = int64_t(candidates.size());
+
+  // rank order before testing: click-coincident first, nearest the click, larger object
+  // clusters, then by ids for a deterministic order
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) {
+                     if (a.at_click != b.at_click) {
+                       return a.at_click;
+                     }
+                     if (a.click_distance != b.click_distance) {
+                       return a.click_distance < b.click_distance;
+                     }
+                     if (a.object_area != b.object_area) {
+                       return a.object_area > b.object_area;
+                     }
+                     return std::tie(a.env_cluster, a.object_cluster, a.yaw_index) <
+                            std::tie(b.env_cluster, b.object_cluster, b.yaw_index);
+                   });
+
+  // the tests, in rank order; the first feasible one ends the search unless all are wanted
+  for (const Candidate& c : candidates) {
+    const Outcome outcome = evaluate(object, env, c, options, up_W);
+    ++result.evaluated;
+    if (!outcome.feasible) {
+      ++result.rejected[size_t(outcome.rejected_by)];
+      continue;
+    }
+    result.placements.push_back(outcome.placement);
+    if (!options.all) {
+      break;
+    }
+  }
+
+  // final ranking: click-coincident, nearest the click, widest margin, most clearance
+  std::stable_sort(result.placements.begin(), result.placements.end(),
+                   [](const Placement& a, const Placement& b) {
+                     if (a.at_click != b.at_click) {
+                       return a.at_click;
+                     }
+                     if (std::abs(a.click_distance - b.click_distance) > 1e-9) {
+                       return a.click_distance < b.click_distance;
+                     }
+                     if (std::abs(a.margin - b.margin) > 1e-9) {
+                       return a.margin > b.margin;
+                     }
+                     return a.clearance > b.clearance + 1e-9;
+                   });
+
+  // why nothing was found
+  if (result.placements.empty()) {
+    std::ostringstream why;
+    if (result.object_clusters.empty()) {
+      why << "the object has no contact cluster";
+    } else {
+      why << "no candidate passed: ";
+      for (int t = 0; t < kPlacementTests; ++t) {
+        why << (t ? ", " : "") << result.rejected[size_t(t)] << " rejected by "
+            << placement_test_name(PlacementTest(t));
+      }
+    }
+    result.note = why.str();
+  }
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace plinth

@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stage 3 of the pipeline (the paper's Section V): for an object, an environment and a clicked
+// point, the poses at which the object rests or hangs stably on the environment near the click
+// without collision. Frames: W is the environment's file frame, O the object's.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "engine/clusters.h"
+#include "engine/model.h"
+#include "kernels/cluster_samples.h"
+#include "kernels/mesh_collision.h"
+#include "kernels/ray_scene.h"
+
+namespace plinth {
+
+/// The tests a candidate pose goes through, cheapest first; a rejected candidate records the
+/// first one it failed.
+enum class PlacementTest { kConvexity, kInclusion, kStability, kCollision };
+inline constexpr int kPlacementTests = 4;
+
+/// "convexity", "inclusion", "stability" or "collision".
+const char* placement_test_name(PlacementTest t);
+
+/// How a placement holds: resting on its support, or hanging below it (the CoG under the
+/// contact plane, as a mug's handle on a bar).
+enum class PlacementKind { kRest, kHang };
+
+/// "rest" or "hang".
+const char* placement_kind_name(PlacementKind k);
+
+/// A clustered model ready for placement queries: its ray scene, its collision tree, the
+/// samples of its clusters and what the parity test needs, built once and shared by every query
+/// (queries may run from many threads).
+class PlacementModel {
+ public:
+  /// Build the scene and trees of a loaded model and its clusters.
+  PlacementModel(Model model, ClusteredModel clusters);
+  PlacementModel(const PlacementModel&) = delete;
+  PlacementModel& operator=(const PlacementModel&) = delete;
+
+  const Model& model() const { return model_; }
+  const ClusteredModel& clusters() const { return clusters_; }
+  const RayScene& rays() const { return rays_; }
+  const CollisionMesh& collision() const { return collision_; }
+
+  /// Samples of cluster c in its plane frame (boundary vertices and an in-face grid), made on
+  /// first use.
+  const std::vector<SurfaceSample>& samples(int32_t c) const;
+
+  /// The plane frame of cluster c: origin at its CoG, n its outward normal.
+  PlaneFrame plane(int32_t c) const;
+
+  /// Whether p lies inside the solid of the mesh's closed components: along two of three fixed
+  /// directions, the first face of a closed component that the ray from p meets faces away from
+  /// p (seen from behind). Cavities (inner shells wound inward) and overlapping parts come out
+  /// right; open parts are ignored, having no inside.
+  bool inside_solid(const Eigen::Vector3d& p) const;
+
+  /// The collision tree of every face but cluster c's (for clearance), made on first use.
+  const CollisionMesh& without_cluster(int32_t c) const;
+
+ private:
+  Model model_;
+  ClusteredModel clusters_;
+  RayScene rays_;
+  CollisionMesh collision_;
+  std::vector<uint8_t> face_closed_;     // #F: the face's component is closed
+  std::vector<int32_t> face_component_;  // #F
+  int32_t components_ = 0;
+  mutable std::unique_ptr<std::once_flag[]> sample_once_;
+  mutable std::vector<std::vector<SurfaceSample>> samples_;
+  mutable std::mutex without_mutex_;
+  mutable std::vector<std::unique_ptr<CollisionMesh>> without_;
+};
+
+/// Options of a placement query (defaults: the paper's eight poses per cluster pair, and the
+/// original code's 1 mm lift for the collision test).
+struct PlacementOptions {
+  /// Turns about the contact normal per target point: 4 gives 0, 90, 180, 270 degrees.
+  int yaw_steps = 4;
+  /// Direction of gravity in W (its length is ignored).
+  Eigen::Vector3d gravity_W = -Eigen::Vector3d::UnitZ();
+  /// Demand inclusion for CV-CV pairs too (the object's cluster within the environment's): no
+  /// overhang, at the cost of the paper's placements across narrow convex supports.
+  bool full_support = false;
+  /// Put every candidate through every test and report all feasible placements; otherwise stop
+  /// at the first feasible candidate in rank order (as the paper's planner does).
+  bool all = false;
+  /// The collision test lifts the touching pose this far along the contact normal, metres.
+  double lift_margin = 1e-3;
+  /// The click must lie within this distance of the environment's surface, metres.
+  double click_tolerance = 0.02;
+  /// Besides the cluster at the click, the environment clusters within this distance, metres.
+  double click_radius = 0.0;
+  /// Coulomb friction: a support steeper than atan(friction) cannot hold the object.
+  double friction = 0.8;
+  /// Smallest stability margin (CoG line to support hull edge) of a resting placement, metres.
+  double min_margin = 0.0;
+  /// Half the window of the inclusion and support rays about the common plane, metres: more than
+  /// the clusters' slab thickness (5 mm) on both sides.
+  double ray_window = 0.012;
+  /// Points on the object (frame O) whose clusters are the only contact candidates; empty: every
+  /// contact cluster (those above the minimum area).
+  std::vector<Eigen::Vector3d> contact_points_O;
+  /// A contact point must lie within this distance of the object's surface, metres.
+  double contact_tolerance = 0.01;
+};
+
+/// A feasible placement.
+struct Placement {
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< the object's frame in W, touching
+  int32_t object_cluster = -1;
+  int32_t env_cluster = -1;
+  PlacementKind kind = PlacementKind::kRest;
+  bool at_click = false;  ///< the object cluster's CoG on the projected click (else on the ECoG)
+  double yaw = 0;         ///< turn about the contact normal, radians
+  double margin = 0;      ///< signed distance of the CoG line to the support hull's edge, metres
+  double clearance = 0;   ///< distance to the environment outside the supporting cluster, metres
+  double click_distance = 0;  ///< from the object cluster's CoG to the click, metres
+};
+
+/// The answer to one query.
+struct PlacementResult {
+  std::vector<Placement> placements;                ///< ranked, best first
+  std::array<int64_t, kPlacementTests> rejected{};  ///< by the first test each candidate failed
+  int64_t candidates = 0;                           ///< poses generated
+  int64_t evaluated = 0;                            ///< poses tested (all of them with `all`)
+  Eigen::Vector3d p_WK = Eigen::Vector3d::Zero();   ///< the surface point nearest the click
+  int32_t click_cluster = -1;                       ///< the environment cluster there
+  std::vector<int32_t> env_clusters;                ///< environment clusters tried
+  std::vector<int32_t> object_clusters;             ///< object clusters tried
+  std::string note;   ///< why there is no placement, when there is none
+  double time_s = 0;  ///< the query's wall time
+};
+
+/// Find where `object` can be set down on `env` near the click p_WClick (the paper's Section V).
+///
+/// Candidates: each object contact cluster paired with the environment cluster at the click
+/// (and those within click_radius); the object cluster's outer normal turned against the
+/// environment cluster's, its CoG put on the projected click and on the ECoG, turned about the
+/// normal by yaw_steps. Tests, cheapest first: convexity (Theorem 1); inclusion by rays
+/// (Theorem 2), where CV ⊂ CC and CV ⊂ NC test the object cluster's samples against the
+/// environment cluster and CC ⊃ CV, NC ⊃ CV test the environment cluster across its width
+/// where the object cluster spans it (a bar through a handle), NC-NC either way; stability (the
+/// hanging rule, then Algorithm 1 on the convex hull of the samples supported by both clusters,
+/// with the support's slope within friction); collision (FCL, the touching pose lifted by
+/// lift_margin) and the parity test against closed environment parts.
+///
+/// Throws InputError naming the environment when the click is farther than click_tolerance from
+/// its surface, and naming the object when a contact point is off its surface.
+PlacementResult place(const PlacementModel& object, const PlacementModel& env,
+                      const Eigen::Vector3d& p_WClick, const PlacementOptions& options = {});
+
+}  // namespace plinth

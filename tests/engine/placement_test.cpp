@@ -1,0 +1,338 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/placement.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "datasets/generated/box_union.h"
+#include "engine/error.h"
+#include "tests/test_files.h"
+
+namespace plinth {
+namespace {
+
+std::unique_ptr<PlacementModel> prepare(const std::string& source) {
+  Model m = load_model(source);
+  ClusteredModel c = cluster_model(m.mesh);
+  return std::make_unique<PlacementModel>(std::move(m), std::move(c));
+}
+
+// the environment cluster hit straight down from above p
+int32_t cluster_below(const PlacementModel& env, const Eigen::Vector3d& p) {
+  const RayScene::Hit hit =
+      env.rays().intersect(p + Eigen::Vector3d(0, 0, 0.05), -Eigen::Vector3d::UnitZ());
+  return hit.face < 0 ? -1 : env.clusters().face_cluster[size_t(hit.face)];
+}
+
+// the object's lowest point in W at a placement
+double lowest_z(const PlacementModel& object, const Placement& p) {
+  double z = std::numeric_limits<double>::infinity();
+  for (Eigen::Index v = 0; v < object.model().mesh.V.rows(); ++v) {
+    z = std::min(z, (p.X_WO * object.model().mesh.V.row(v).transpose()).z());
+  }
+  return z;
+}
+
+// the object's CoG in W at a placement
+Eigen::Vector3d cog_W(const PlacementModel& object, const Placement& p) {
+  return p.X_WO * object.model().centroid();
+}
+
+TEST(Placement, CubeOnATableRestsOnEachFaceAtFourYawsAtTheClick) {
+  const auto cube = prepare("gen:cube");
+  const auto table = prepare("gen:table");
+  const Eigen::Vector3d click(0.1, 0.05, 0.75);
+  PlacementOptions options;
+  options.all = true;
+  const PlacementResult r = place(*cube, *table, click, options);
+  ASSERT_EQ(r.object_clusters.size(), 6u);
+  // at the click: 6 faces x 4 yaws, all resting, touching the table top, the CoG over the click
+  std::set<std::pair<int32_t, int>> at_click;
+  for (const Placement& p : r.placements) {
+    EXPECT_EQ(p.kind, PlacementKind::kRest);
+    EXPECT_NEAR(lowest_z(*cube, p), 0.75, 1e-6);
+    EXPECT_NEAR(p.margin, 0.05, 1e-3);  // half the side
+    EXPECT_GT(p.clearance, 0.0);
+    if (p.at_click) {
+      at_click.insert({p.object_cluster, int(std::lround(p.yaw / (std::numbers::pi / 2)))});
+      const Eigen::Vector3d c = cog_W(*cube, p);
+      EXPECT_NEAR(c.x(), 0.1, 1e-6);
+      EXPECT_NEAR(c.y(), 0.05, 1e-6);
+      EXPECT_NEAR(c.z(), 0.8, 1e-6);
+    }
+  }
+  EXPECT_EQ(at_click.size(), 24u);
+  // the ECoG poses too (the table top's CoG is its centre): 48 in all, click ones first
+  EXPECT_EQ(r.placements.size(), 48u);
+  EXPECT_TRUE(r.placements.front().at_click);
+  EXPECT_FALSE(r.placements.back().at_click);
+  EXPECT_EQ(r.candidates, 48);
+  // the first feasible one alone, without `all`
+  const PlacementResult first = place(*cube, *table, click);
+  ASSERT_EQ(first.placements.size(), 1u);
+  EXPECT_TRUE(first.placements[0].at_click);
+  EXPECT_EQ(first.evaluated, 1);
+}
+
+TEST(Placement, BoxOverAHoleLargerThanItsFootHasNothingUnderIt) {
+  const auto box = prepare("gen:box:x=0.06,y=0.06,z=0.04");
+  const auto plate = prepare("gen:plate_with_hole");  // hole 0.1 at the centre
+  PlacementOptions options;
+  options.all = true;
+  // a click on the plate beside the hole: the ECoG (the hole's centre) poses all fail
+  const PlacementResult r = place(*box, *plate, {0.1, 0.0, 0.02}, options);
+  EXPECT_GT(r.rejected[size_t(PlacementTest::kStability)], 0);
+  for (const Placement& p : r.placements) {
+    EXPECT_TRUE(p.at_click);
+    EXPECT_GT(std::abs(cog_W(*box, p).x()), 0.05 + 0.03 - 1e-6);  // the foot is on the plate
+  }
+  // the box centred over the hole: clicks there are off the plate's surface
+  EXPECT_THROW(place(*box, *plate, {0.0, 0.0, 0.02}, options), InputError);
+}
+
+TEST(Placement, BoxOnALedgeNarrowerThanItsFootFailsInclusion) {
+  // every face of the box is wider than the ledge both ways
+  const auto box = prepare("gen:box:x=0.2,y=0.1,z=0.08");
+  const auto wall = prepare("gen:wall_ledge");  // ledge 0.05 deep, top at z = 0.3
+  const Eigen::Vector3d click(0.0, -0.025, 0.3);
+  const int32_t ledge = cluster_below(*wall, click);
+  ASSERT_GE(ledge, 0);
+  EXPECT_EQ(wall->clusters().clusters[size_t(ledge)].convexity, Convexity::kNotClassified);
+  PlacementOptions options;
+  options.all = true;
+  const PlacementResult r = place(*box, *wall, click, options);
+  EXPECT_TRUE(r.placements.empty());
+  EXPECT_GT(r.rejected[size_t(PlacementTest::kInclusion)], 0);
+  EXPECT_FALSE(r.note.empty());
+  // a box that fits on the ledge stays
+  const auto small = prepare("gen:box:x=0.1,y=0.04,z=0.05");
+  const PlacementResult fits = place(*small, *wall, click, options);
+  ASSERT_FALSE(fits.placements.empty());
+  for (const Placement& p : fits.placements) {
+    EXPECT_NEAR(lowest_z(*small, p), 0.3, 1e-6);
+  }
+}
+
+TEST(Placement, BoxAcrossANarrowBeamIsStableOverItUnlessFullSupportIsDemanded) {
+  const auto box = prepare("gen:box:x=0.2,y=0.1,z=0.05");
+  const auto beam = prepare("gen:bar_on_posts");  // bar 0.02 wide along x, top at z = 0.3
+  const Eigen::Vector3d click(0.1, 0.0, 0.3);
+  PlacementOptions options;
+  options.all = true;
+  const PlacementResult r = place(*box, *beam, click, options);
+  ASSERT_FALSE(r.placements.empty());
+  for (const Placement& p : r.placements) {
+    // CV-CV: no inclusion test; the CoG is over the beam
+    const Eigen::Vector3d c = cog_W(*box, p);
+    EXPECT_LE(std::abs(c.y()), 0.01 + 1e-9);
+    EXPECT_NEAR(lowest_z(*box, p), 0.3, 1e-6);
+  }
+  options.full_support = true;
+  const PlacementResult full = place(*box, *beam, click, options);
+  EXPECT_TRUE(full.placements.empty());
+  EXPECT_GT(full.rejected[size_t(PlacementTest::kInclusion)], 0);
+}
+
+TEST(Placement, LShapeIsStableOnlyWithItsCoGOverItsFoot) {
+  const auto l = prepare("gen:l_shape");
+  const auto table = prepare("gen:table");
+  PlacementOptions options;
+  options.all = true;
+  const PlacementResult r = place(*l, *table, {0.0, 0.0, 0.75}, options);
+  ASSERT_FALSE(r.placements.empty());
+  EXPECT_GT(r.rejected[size_t(PlacementTest::kStability)], 0);
+  for (const Placement& p : r.placements) {
+    EXPECT_GE(p.margin, 0.0);
+    // the CoG is over the support hull, which lies on the table top
+    const Eigen::Vector3d c = cog_W(*l, p);
+    EXPECT_GT(c.z(), 0.75);
+  }
+  // it rests on its bottom, its back and its two L-shaped sides; never on the upright's top or
+  // the foot's end (the CoG is outside both), nor on the inner faces (CONCAVE on a CONVEX top
+  // that does not fit inside them)
+  std::set<std::array<long, 3>> normals;
+  for (const Placement& p : r.placements) {
+    const Eigen::Vector3d n = l->clusters().clusters[size_t(p.object_cluster)].n_M;
+    normals.insert({std::lround(n.x()), std::lround(n.y()), std::lround(n.z())});
+  }
+  const std::set<std::array<long, 3>> expected = {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
+  EXPECT_EQ(normals, expected);
+}
+
+TEST(Placement, BoxOnATiltedPlaneIsStableWithItsCoGOverTheSupport) {
+  const auto box = prepare("gen:box:x=0.1,y=0.1,z=0.05");
+  const auto slope = prepare("gen:tilted_plane");  // 15 degrees about x
+  const double a = 15 * std::numbers::pi / 180;
+  // the top's centre
+  const Eigen::Vector3d top_n(0, -std::sin(a), std::cos(a));
+  const Eigen::Vector3d click = Eigen::Vector3d(0, 0, 0.2 * std::sin(a) + 0.01 * std::cos(a));
+  const PlacementModel& env = *slope;
+  const RayScene::Closest at = env.rays().closest_point(click, 0.1);
+  ASSERT_GE(at.face, 0);
+  PlacementOptions options;
+  options.all = true;
+  const PlacementResult r = place(*box, *slope, at.p, options);
+  ASSERT_FALSE(r.placements.empty());
+  for (const Placement& p : r.placements) {
+    EXPECT_EQ(p.kind, PlacementKind::kRest);
+    EXPECT_GE(p.margin, 0.0);
+    // the box's face lies on the tilted top: its CoG sits 0.025 or 0.05 above it along the normal
+    const double height = (cog_W(*box, p) - at.p).dot(top_n);
+    EXPECT_TRUE(std::abs(height - 0.025) < 1e-6 || std::abs(height - 0.05) < 1e-6) << height;
+  }
+  // too steep for the friction: nothing holds
+  options.friction = 0.2;
+  const PlacementResult slippery = place(*box, *slope, at.p, options);
+  EXPECT_TRUE(slippery.placements.empty());
+}
+
+TEST(Placement, FourLeggedFigureStandsOnItsTableLegCluster) {
+  const auto dog = prepare("gen:four_legged");
+  const auto table = prepare("gen:table");
+  PlacementOptions options;
+  options.all = true;
+  const PlacementResult r = place(*dog, *table, {0.0, 0.0, 0.75}, options);
+  ASSERT_FALSE(r.placements.empty());
+  bool on_legs = false;
+  for (const Placement& p : r.placements) {
+    const Cluster& k = dog->clusters().clusters[size_t(p.object_cluster)];
+    if (k.table_leg && k.parts == 4) {
+      on_legs = true;
+      EXPECT_NEAR(lowest_z(*dog, p), 0.75, 1e-6);
+      EXPECT_GT(p.margin, 0.0);
+    }
+  }
+  EXPECT_TRUE(on_legs);
+}
+
+TEST(Placement, AClickOnAMiddleShelfLevelPlacesOnThatLevel) {
+  const auto box = prepare("gen:box:x=0.1,y=0.1,z=0.1");
+  const auto shelf = prepare("gen:shelf");  // boards at z = 0, 0.393, 0.787, 1.18 (top 0.02)
+  const double level = (1.2 - 0.02) / 3 + 0.02;
+  const PlacementResult r = place(*box, *shelf, {0.0, 0.0, level});
+  ASSERT_EQ(r.placements.size(), 1u);
+  EXPECT_NEAR(lowest_z(*box, r.placements[0]), level, 1e-6);
+  EXPECT_EQ(r.placements[0].env_cluster, r.click_cluster);
+}
+
+TEST(Placement, MugHangsByItsHandleOnABar) {
+  // a roomy handle (inner radius 25 mm) and a 10 mm bar
+  const auto mug = prepare("gen:mug:handle_low=0.02,handle_high=0.09");
+  const auto bar = prepare("gen:bar_on_posts:bar=0.01,post=0.01");
+  PlacementOptions options;
+  options.all = true;
+  const Eigen::Vector3d click(0.05, 0.0, 0.3);
+  const PlacementResult r = place(*mug, *bar, click, options);
+  std::vector<Placement> hangs;
+  for (const Placement& p : r.placements) {
+    if (p.kind == PlacementKind::kHang) {
+      hangs.push_back(p);
+    }
+  }
+  ASSERT_FALSE(hangs.empty()) << r.note;
+  bool upright = false;
+  for (const Placement& p : hangs) {
+    EXPECT_LT(cog_W(*mug, p).z(), 0.3);  // the CoG below the bar's top
+    // by the handle's inner surface, facing into its opening (centred at x = 0.04, z = 0.055)
+    const Cluster& k = mug->clusters().clusters[size_t(p.object_cluster)];
+    EXPECT_GT(k.p_MC.x(), 0.04);
+    EXPECT_GT((Eigen::Vector3d(0.04, 0, 0.055) - k.p_MC).dot(k.n_M), 0.0);
+    EXPECT_NE(k.convexity, Convexity::kConvex);
+    // the handle's plane across the bar (along x): the mug turned a quarter
+    EXPECT_NEAR(std::abs(std::sin(p.yaw)), 1.0, 1e-9);
+    upright = upright || k.n_M.z() < -0.9;
+  }
+  EXPECT_TRUE(upright);  // one hangs nearly upright, by the top of the opening
+  // the handle's inner cluster given by a point alone: still hangs
+  const Cluster& inner = mug->clusters().clusters[size_t(hangs[0].object_cluster)];
+  options.contact_points_O = {inner.p_MC};
+  const PlacementResult given = place(*mug, *bar, click, options);
+  ASSERT_EQ(given.object_clusters.size(), 1u);
+  EXPECT_FALSE(given.placements.empty());
+}
+
+TEST(Placement, ClearErrorsForAClickOffTheSurfaceAndAContactOffTheObject) {
+  const auto cube = prepare("gen:cube");
+  const auto table = prepare("gen:table");
+  try {
+    place(*cube, *table, {5, 5, 5});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "gen:table");
+    EXPECT_NE(e.problem().find("click"), std::string::npos);
+  }
+  PlacementOptions options;
+  options.contact_points_O = {Eigen::Vector3d(1, 1, 1)};
+  try {
+    place(*cube, *table, {0, 0, 0.75}, options);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "gen:cube");
+    EXPECT_NE(e.problem().find("contact point"), std::string::npos);
+  }
+  options.contact_points_O.clear();
+  options.yaw_steps = 0;
+  EXPECT_THROW(place(*cube, *table, {0, 0, 0.75}, options), std::invalid_argument);
+}
+
+// an OFF file of boxes, each its own closed component; `inward` ones wound inward (cavities)
+std::string boxes_off(const std::vector<std::pair<gen::Box, bool>>& boxes) {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3i> faces;
+  for (const auto& [b, inward] : boxes) {
+    MatX3d V;
+    MatX3i F;
+    gen::box_union({b}, V, F);
+    const int32_t base = int32_t(points.size());
+    for (Eigen::Index v = 0; v < V.rows(); ++v) {
+      points.push_back(V.row(v).transpose());
+    }
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const Eigen::Vector3i t = F.row(f).transpose().array() + base;
+      faces.push_back(inward ? Eigen::Vector3i(t.x(), t.z(), t.y()) : t);
+    }
+  }
+  std::ostringstream off;
+  off << "OFF\n" << points.size() << " " << faces.size() << " 0\n";
+  for (const Eigen::Vector3d& p : points) {
+    off << p.x() << " " << p.y() << " " << p.z() << "\n";
+  }
+  for (const Eigen::Vector3i& t : faces) {
+    off << "3 " << t.x() << " " << t.y() << " " << t.z() << "\n";
+  }
+  return off.str();
+}
+
+TEST(Placement, AnObjectWhollyInsideASolidIsRejectedAndOneInACavityIsNot) {
+  const auto cube = prepare("gen:cube:side=0.04");
+  // a block with a plate sealed inside it: a cube on the plate touches no surface of the block
+  const std::string buried = test::write_file(
+      "buried.off",
+      boxes_off({{{Eigen::Vector3d(-0.2, -0.2, 0), Eigen::Vector3d(0.2, 0.2, 0.4)}, false},
+                 {{Eigen::Vector3d(-0.1, -0.1, 0.1), Eigen::Vector3d(0.1, 0.1, 0.12)}, false}}));
+  const auto block = prepare(buried);
+  EXPECT_TRUE(block->inside_solid({0, 0, 0.2}));
+  EXPECT_FALSE(block->inside_solid({0, 0, 0.5}));
+  const PlacementResult r = place(*cube, *block, {0, 0, 0.12});
+  EXPECT_TRUE(r.placements.empty());
+  EXPECT_GT(r.rejected[size_t(PlacementTest::kCollision)], 0);
+  // a hollow block (an inward-wound inner shell): the cube on the cavity's floor is outside
+  const std::string hollow = test::write_file(
+      "hollow.off",
+      boxes_off(
+          {{{Eigen::Vector3d(-0.2, -0.2, 0), Eigen::Vector3d(0.2, 0.2, 0.4)}, false},
+           {{Eigen::Vector3d(-0.15, -0.15, 0.05), Eigen::Vector3d(0.15, 0.15, 0.35)}, true}}));
+  const auto shell = prepare(hollow);
+  EXPECT_FALSE(shell->inside_solid({0, 0, 0.2}));
+  EXPECT_TRUE(shell->inside_solid({0, 0, 0.02}));
+  const PlacementResult in_cavity = place(*cube, *shell, {0, 0, 0.05});
+  ASSERT_EQ(in_cavity.placements.size(), 1u) << in_cavity.note;
+  EXPECT_NEAR(lowest_z(*cube, in_cavity.placements[0]), 0.05, 1e-6);
+}
+
+}  // namespace
+}  // namespace plinth
