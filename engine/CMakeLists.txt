@@ -14,6 +14,7 @@ add_library(plinth_engine STATIC
   read_ply.cpp
   render.cpp
   repair.cpp
+  scene_export.cpp
   text_scanner.cpp
 )
 target_include_directories(plinth_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/file_bytes.h"
 
+#include <unistd.h>
+
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +52,24 @@ std::string read_file_bytes(const std::string& path) {
         path, "read " + std::to_string(in.gcount()) + " of " + std::to_string(size) + " bytes");
   }
   return bytes;
+}
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+  // the temporary is per process, so that concurrent writers never share one
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f.write(bytes.data(), std::streamsize(bytes.size()));
+    f.close();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw InputError(path, "cannot write this file");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path, "cannot write this file");
+  }
 }
 
 }  // namespace plinth

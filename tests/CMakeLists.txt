@@ -14,6 +14,7 @@ add_executable(plinth_tests
   engine/read_ply_test.cpp
   engine/render_test.cpp
   engine/repair_test.cpp
+  engine/scene_export_test.cpp
   engine/shared_datasets_test.cpp
   kernels/cluster_bounds_test.cpp
   kernels/cluster_samples_test.cpp

@@ -14,6 +14,7 @@
 #include "engine/clusters.h"
 #include "engine/datasets_path.h"
 #include "engine/error.h"
+#include "engine/file_bytes.h"
 #include "engine/model.h"
 #include "engine/model_summary.h"
 #include "engine/process_memory.h"
@@ -49,23 +50,6 @@ void add_load_options(CLI::App* cmd, plinth::LoadOptions& o) {
                   "this fraction of the nearest")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-}
-
-// write `text` to `path` through a temporary beside it: never a half-written file
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw plinth::InputError(path, "cannot write this file");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw plinth::InputError(path, "cannot write this file");
-  }
 }
 
 }  // namespace
@@ -150,7 +134,7 @@ int main(int argc, char** argv) {
         std::cout << plinth::model_text(model);
       }
       if (!json_file.empty()) {
-        write_file_atomically(json_file, j.dump(2) + "\n");
+        plinth::write_file_atomically(json_file, j.dump(2) + "\n");
       }
       return 0;
     }
@@ -160,7 +144,8 @@ int main(int argc, char** argv) {
       const plinth::ClusteredModel clusters =
           plinth::cluster_model(model.mesh, cluster_options, cache_dir);
       if (!cluster_json.empty()) {
-        write_file_atomically(cluster_json, plinth::clusters_json(model, clusters).dump() + "\n");
+        plinth::write_file_atomically(cluster_json,
+                                      plinth::clusters_json(model, clusters).dump() + "\n");
       }
       if (!render_png.empty()) {
         plinth::RenderOptions ro;
