@@ -7,6 +7,7 @@ add_library(plinth_engine STATIC
   model.cpp
   model_summary.cpp
   placement.cpp
+  placement_summary.cpp
   process_memory.cpp
   read_assimp.cpp
   read_off.cpp

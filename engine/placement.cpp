@@ -65,7 +65,7 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
   const size_t nc = clusters_.clusters.size();
   sample_once_ = std::make_unique<std::once_flag[]>(nc);
   samples_.resize(nc);
-  without_.resize(nc);
+  clearance_.resize(nc);
 }
 
 PlaneFrame PlacementModel::plane(int32_t c) const {
@@ -111,18 +111,28 @@ bool PlacementModel::inside_solid(const Eigen::Vector3d& p) const {
   return votes >= 2;
 }
 
-const CollisionMesh& PlacementModel::without_cluster(int32_t c) const {
-  const std::lock_guard<std::mutex> lock(without_mutex_);
-  std::unique_ptr<CollisionMesh>& slot = without_[size_t(c)];
+const CollisionMesh& PlacementModel::clearance_mesh(int32_t c, bool above_only, double slab) const {
+  const std::lock_guard<std::mutex> lock(clearance_mutex_);
+  std::unique_ptr<CollisionMesh>& slot = clearance_[size_t(c)][above_only ? 1 : 0];
   if (!slot) {
+    const Cluster& k = clusters_.clusters[size_t(c)];
+    const MatX3d& V = model_.mesh.V;
+    const MatX3i& F = model_.mesh.F;
     std::vector<int32_t> faces;
-    faces.reserve(size_t(model_.mesh.F.rows()));
-    for (int32_t f = 0; f < int32_t(model_.mesh.F.rows()); ++f) {
-      if (clusters_.face_cluster[size_t(f)] != c) {
+    faces.reserve(size_t(F.rows()));
+    for (int32_t f = 0; f < int32_t(F.rows()); ++f) {
+      if (clusters_.face_cluster[size_t(f)] == c) {
+        continue;
+      }
+      bool below = above_only;
+      for (int j = 0; j < 3 && below; ++j) {
+        below = (V.row(F(f, j)).transpose() - k.p_MC).dot(k.n_M) <= slab;
+      }
+      if (!below) {
         faces.push_back(f);
       }
     }
-    slot = std::make_unique<CollisionMesh>(model_.mesh.V, model_.mesh.F, faces);
+    slot = std::make_unique<CollisionMesh>(V, F, faces);
   }
   return *slot;
 }
@@ -403,7 +413,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   p.yaw = c.yaw;
   p.margin = margin;
   p.click_distance = c.click_distance;
-  p.clearance = mesh_distance(object.collision(), X_WO_lifted, env.without_cluster(e.id),
+  p.clearance = mesh_distance(object.collision(), X_WO_lifted,
+                              env.clearance_mesh(e.id, kind == PlacementKind::kRest),
                               Eigen::Isometry3d::Identity());
   return out;
 }
@@ -411,6 +422,12 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
 std::string format_point(const Eigen::Vector3d& p) {
   std::ostringstream s;
   s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return s.str();
+}
+
+std::string format_number(double x) {
+  std::ostringstream s;
+  s << x;
   return s.str();
 }
 
@@ -438,7 +455,7 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
   if (at.face < 0) {
     throw InputError(env.model().source, "the click " + format_point(p_WClick) +
                                              " is farther than " +
-                                             std::to_string(options.click_tolerance) +
+                                             format_number(options.click_tolerance) +
                                              " m from the environment's surface");
   }
   result.p_WK = at.p;
@@ -467,7 +484,7 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
       if (hit.face < 0) {
         throw InputError(object.model().source, "the contact point " + format_point(p_O) +
                                                     " is farther than " +
-                                                    std::to_string(options.contact_tolerance) +
+                                                    format_number(options.contact_tolerance) +
                                                     " m from the object's surface");
       }
       result.object_clusters.push_back(object.clusters().face_cluster[size_t(hit.face)]);

@@ -63,8 +63,10 @@ class PlacementModel {
   /// right; open parts are ignored, having no inside.
   bool inside_solid(const Eigen::Vector3d& p) const;
 
-  /// The collision tree of every face but cluster c's (for clearance), made on first use.
-  const CollisionMesh& without_cluster(int32_t c) const;
+  /// The collision tree for clearance from cluster c: every face but c's, and with
+  /// `above_only` none lying wholly below c's plane (within `slab`: the support's own body),
+  /// made on first use.
+  const CollisionMesh& clearance_mesh(int32_t c, bool above_only, double slab = 0.005) const;
 
  private:
   Model model_;
@@ -76,8 +78,8 @@ class PlacementModel {
   int32_t components_ = 0;
   mutable std::unique_ptr<std::once_flag[]> sample_once_;
   mutable std::vector<std::vector<SurfaceSample>> samples_;
-  mutable std::mutex without_mutex_;
-  mutable std::vector<std::unique_ptr<CollisionMesh>> without_;
+  mutable std::mutex clearance_mutex_;
+  mutable std::vector<std::array<std::unique_ptr<CollisionMesh>, 2>> clearance_;
 };
 
 /// Options of a placement query (defaults: the paper's eight poses per cluster pair, and the
@@ -122,7 +124,10 @@ struct Placement {
   bool at_click = false;  ///< the object cluster's CoG on the projected click (else on the ECoG)
   double yaw = 0;         ///< turn about the contact normal, radians
   double margin = 0;      ///< signed distance of the CoG line to the support hull's edge, metres
-  double clearance = 0;   ///< distance to the environment outside the supporting cluster, metres
+  /// Distance to the rest of the environment, metres: everything but the supporting cluster and,
+  /// when resting, but what lies below the support plane (the support's own body); infinity
+  /// when nothing is left.
+  double clearance = 0;
   double click_distance = 0;  ///< from the object cluster's CoG to the click, metres
 };
 

@@ -182,16 +182,18 @@ std::string glb_bytes(const Mesh& env, const Mesh& object,
 
 }  // namespace
 
-void export_scene(const std::string& path, const Mesh& env, const Mesh& object,
-                  const std::vector<Eigen::Isometry3d>& X_WO) {
+void check_export_format(const std::string& path) {
   const std::string ext = lower_extension(path);
-  if (ext == ".glb") {
-    write_file_atomically(path, glb_bytes(env, object, X_WO));
-  } else if (ext == ".ply") {
-    write_file_atomically(path, ply_bytes(env, object, X_WO));
-  } else {
+  if (ext != ".glb" && ext != ".ply") {
     throw InputError(path, "cannot export to '" + ext + "': use .glb or .ply");
   }
+}
+
+void export_scene(const std::string& path, const Mesh& env, const Mesh& object,
+                  const std::vector<Eigen::Isometry3d>& X_WO) {
+  check_export_format(path);
+  const bool glb = lower_extension(path) == ".glb";
+  write_file_atomically(path, glb ? glb_bytes(env, object, X_WO) : ply_bytes(env, object, X_WO));
 }
 
 }  // namespace plinth

@@ -11,6 +11,10 @@
 
 namespace plinth {
 
+/// Throw the InputError export_scene would for a path whose extension it cannot write (to
+/// check before the work that produces the scene).
+void check_export_format(const std::string& path);
+
 /// Write the environment (frame W) and copies of the object at poses X_WO to `path`, by its
 /// extension: `.glb` (binary glTF 2.0: one node per copy sharing one object mesh, turned from
 /// plinth's z-up to glTF's y-up) or `.ply` (binary, all merged, coloured per vertex). Written

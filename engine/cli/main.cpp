@@ -17,20 +17,33 @@
 #include "engine/file_bytes.h"
 #include "engine/model.h"
 #include "engine/model_summary.h"
+#include "engine/placement.h"
+#include "engine/placement_summary.h"
 #include "engine/process_memory.h"
 #include "engine/render.h"
+#include "engine/scene_export.h"
 
 namespace {
 
-// the options every command that reads models takes
-void add_load_options(CLI::App* cmd, plinth::LoadOptions& o) {
-  auto* scale = cmd->add_option("--scale", o.scale, "Multiply the file's coordinates by this")
+// --scale and --longest-side, under a prefix for commands that read two models
+void add_scale_options(CLI::App* cmd, plinth::LoadOptions& o, const std::string& prefix,
+                       const std::string& which) {
+  auto* scale = cmd->add_option("--" + prefix + "scale", o.scale,
+                                "Multiply the " + which + "file's coordinates by this")
                     ->check(CLI::PositiveNumber);
-  cmd->add_option("--longest-side", o.longest_side,
-                  "Scale so the bounding box's longest side is this many metres (unitless models "
-                  "such as PSB's)")
+  cmd->add_option("--" + prefix + "longest-side", o.longest_side,
+                  "Scale so the " + which +
+                      "bounding box's longest side is this many metres (unitless models such as "
+                      "PSB's)")
       ->check(CLI::PositiveNumber)
       ->excludes(scale);
+}
+
+// the options every command that reads models takes (with_scale: --scale, --longest-side too)
+void add_load_options(CLI::App* cmd, plinth::LoadOptions& o, bool with_scale = true) {
+  if (with_scale) {
+    add_scale_options(cmd, o, "", "");
+  }
   cmd->add_option("--weld-tolerance", o.weld_tolerance,
                   "Weld vertices closer than this, metres (default: 1e-6 of the bounding-box "
                   "diagonal)")
@@ -110,6 +123,72 @@ int main(int argc, char** argv) {
                       "$PLINTH_CACHE; none when unset)");
   add_load_options(cluster, load);
 
+  // plinth place
+  std::string object_path, env_path, place_json, export_path;
+  std::array<double, 3> click{};
+  std::vector<double> contacts;
+  std::array<double, 3> gravity = {0, 0, -1};
+  plinth::PlacementOptions place_options;
+  plinth::LoadOptions object_load;
+  auto* place = app.add_subcommand(
+      "place",
+      "Find where an object can be set down on an environment near a clicked point: stable, "
+      "included, collision-free, ranked (the paper's Section V)");
+  place->add_option("--object", object_path, "The object: model file or gen:NAME")->required();
+  place->add_option("--env", env_path, "The environment: model file or gen:NAME")->required();
+  place->add_option("--click", click, "The clicked point X,Y,Z on the environment, metres")
+      ->delimiter(',')
+      ->required();
+  place->add_option("--json", place_json, "Write the result as JSON to this file");
+  place->add_option("--export", export_path,
+                    "Write the environment with the best placement (every one with --all) to "
+                    "this .glb or .ply file");
+  place
+      ->add_option("--contact", contacts,
+                   "A point X,Y,Z on the object (its own frame) whose cluster is a contact "
+                   "candidate; repeat for more (default: every cluster above the minimum area)")
+      ->delimiter(',');
+  place->add_option("--yaw-steps", place_options.yaw_steps, "Turns about the contact normal")
+      ->check(CLI::Range(1, 360))
+      ->capture_default_str();
+  place->add_option("--gravity", gravity, "Direction of gravity X,Y,Z in the environment's frame")
+      ->delimiter(',')
+      ->capture_default_str();
+  place->add_flag("--full-support", place_options.full_support,
+                  "Demand inclusion for convex-on-convex pairs too: no overhang");
+  place->add_flag("--all", place_options.all,
+                  "Test every candidate and report every feasible placement (default: stop at "
+                  "the first feasible one in rank order)");
+  place
+      ->add_option("--click-radius", place_options.click_radius,
+                   "Also try the environment clusters within this distance of the click, metres")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  place
+      ->add_option("--click-tolerance", place_options.click_tolerance,
+                   "Largest distance of the click from the environment's surface, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  place
+      ->add_option("--friction", place_options.friction,
+                   "Friction coefficient: supports steeper than atan(friction) hold nothing")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  place
+      ->add_option("--lift-margin", place_options.lift_margin,
+                   "The collision test lifts the touching pose this far, metres")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  place
+      ->add_option("--min-margin", place_options.min_margin,
+                   "Smallest stability margin of a resting placement, metres")
+      ->capture_default_str();
+  place->add_option("--cache", cache_dir,
+                    "Folder caching clustered models (default $PLINTH_CACHE; none when unset)");
+  add_scale_options(place, object_load, "object-", "object ");
+  add_scale_options(place, load, "env-", "environment ");
+  add_load_options(place, load, false);
+
   // plinth models
   auto* models = app.add_subcommand("models", "List the generated models and their parameters");
 
@@ -155,6 +234,49 @@ int main(int argc, char** argv) {
                           plinth::render_clusters(model.mesh, clusters.face_cluster, ro));
       }
       std::cout << plinth::clusters_text(model, clusters);
+      return 0;
+    }
+    if (place->parsed()) {
+      if (contacts.size() % 3 != 0) {
+        throw std::invalid_argument(
+            "--contact takes points X,Y,Z: " + std::to_string(contacts.size()) + " numbers given");
+      }
+      for (size_t k = 0; k < contacts.size(); k += 3) {
+        place_options.contact_points_O.emplace_back(contacts[k], contacts[k + 1], contacts[k + 2]);
+      }
+      place_options.gravity_W = Eigen::Vector3d(gravity[0], gravity[1], gravity[2]);
+      if (!export_path.empty()) {
+        plinth::check_export_format(export_path);
+      }
+      // both models loaded, clustered and prepared with the shared options; the object's own
+      // scale
+      plinth::LoadOptions o = load;
+      o.scale = object_load.scale;
+      o.longest_side = object_load.longest_side;
+      auto prepare = [&](const std::string& path, const plinth::LoadOptions& options) {
+        plinth::Model model = plinth::load_model(path, options);
+        plinth::ClusteredModel clusters = plinth::cluster_model(model.mesh, {}, cache_dir);
+        return std::make_unique<plinth::PlacementModel>(std::move(model), std::move(clusters));
+      };
+      const auto object = prepare(object_path, o);
+      const auto env = prepare(env_path, load);
+      const plinth::PlacementResult result = plinth::place(
+          *object, *env, Eigen::Vector3d(click[0], click[1], click[2]), place_options);
+      if (!place_json.empty()) {
+        plinth::write_file_atomically(place_json,
+                                      plinth::placement_json(*object, *env, result).dump(2) + "\n");
+      }
+      if (!export_path.empty()) {
+        std::vector<Eigen::Isometry3d> poses;
+        for (const plinth::Placement& p : result.placements) {
+          poses.push_back(p.X_WO);
+          if (!place_options.all) {
+            break;
+          }
+        }
+        plinth::export_scene(export_path, env->model().mesh, object->model().mesh, poses);
+      }
+      std::cout << plinth::placement_text(*object, *env, result);
       return 0;
     }
     if (models->parsed()) {

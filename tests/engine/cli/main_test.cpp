@@ -171,6 +171,70 @@ TEST(Cli, ClusterOptionsAndBadInput) {
   EXPECT_THAT(bad.err, HasSubstr("empty file"));
 }
 
+TEST(Cli, PlaceJsonInTheDocumentedFormatAndAnExport) {
+  const std::string json = (test::temp_dir() / "place.json").string();
+  const std::string glb = (test::temp_dir() / "place.glb").string();
+  const CliRun r = plinth(
+      "place --object gen:cube --env gen:table --click 0.1,0.05,0.75 --all "
+      "--yaw-steps 2 --json " +
+      json + " --export " + glb);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("placements   24"));
+  std::ifstream f(json);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  // 6 faces x 2 yaws x 2 targets, each with its pose, clusters and scores
+  ASSERT_EQ(j["placements"].size(), 24u);
+  EXPECT_EQ(j["candidates"], 24);
+  const nlohmann::json& best = j["placements"][0];
+  for (const char* key : {"position", "quaternion", "object_cluster", "env_cluster", "kind",
+                          "margin", "clearance", "click_distance"}) {
+    EXPECT_TRUE(best.contains(key)) << key;
+  }
+  EXPECT_EQ(best["kind"], "rest");
+  EXPECT_EQ(best["quaternion"].size(), 4u);
+  EXPECT_NEAR(best["click_distance"].get<double>(), 0.0, 1e-9);
+  for (const char* test : {"convexity", "inclusion", "stability", "collision"}) {
+    EXPECT_EQ(j["rejected"][test], 0) << test;
+  }
+  EXPECT_TRUE(j["time_s"].is_number());
+  // the export: a GLB with the table and 24 cubes
+  const CliRun info = plinth("info " + glb + " --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  const CliRun table = plinth("info gen:table --json");
+  EXPECT_EQ(nlohmann::json::parse(info.out)["triangles"],
+            12 * 24 + nlohmann::json::parse(table.out)["triangles"].get<int>());
+}
+
+TEST(Cli, PlaceBadInputExitsTwoAndSaysWhy) {
+  // a click off the environment names it
+  CliRun r = plinth("place --object gen:cube --env gen:table --click 5,5,5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("gen:table: the click (5, 5, 5) is farther than 0.02 m"));
+  // a contact point off the object names it
+  r = plinth("place --object gen:cube --env gen:table --click 0,0,0.75 --contact 1,1,1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("gen:cube: the contact point (1, 1, 1)"));
+  // points that are not triples, no gravity, a missing object file
+  r = plinth("place --object gen:cube --env gen:table --click 0,0,0.75 --contact 1,1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--contact takes points X,Y,Z"));
+  r = plinth("place --object gen:cube --env gen:table --click 0,0,0.75 --gravity 0,0,0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("gravity"));
+  r = plinth("place --object /no/such.off --env gen:table --click 0,0,0.75");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("/no/such.off: no such file"));
+  // an unknown export format fails before anything is written
+  const std::string out = (test::temp_dir() / "scene.obj").string();
+  r = plinth("place --object gen:cube --env gen:table --click 0,0,0.75 --export " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("use .glb or .ply"));
+  // no placement is not an error: exit 0 and the reason
+  r = plinth("place --object gen:box:x=0.2,y=0.1,z=0.08 --env gen:wall_ledge --click 0,-0.025,0.3");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("placements   none: no candidate passed"));
+}
+
 TEST(Cli, ModelsListsEveryGenerator) {
   const CliRun r = plinth("models");
   ASSERT_EQ(r.code, 0);

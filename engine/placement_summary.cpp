@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/placement_summary.h"
+
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+namespace plinth {
+namespace {
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+nlohmann::json placement_json(const PlacementModel& object, const PlacementModel& env,
+                              const PlacementResult& r) {
+  using nlohmann::json;
+  json placements = json::array();
+  for (const Placement& p : r.placements) {
+    const Eigen::Quaterniond q(p.X_WO.linear());
+    placements.push_back({{"position", vec(p.X_WO.translation())},
+                          {"quaternion", {q.x(), q.y(), q.z(), q.w()}},
+                          {"object_cluster", p.object_cluster},
+                          {"env_cluster", p.env_cluster},
+                          {"kind", placement_kind_name(p.kind)},
+                          {"contact", "cluster"},
+                          {"margin", p.margin},
+                          {"clearance", p.clearance},
+                          {"click_distance", p.click_distance},
+                          {"at_click", p.at_click},
+                          {"yaw_deg", p.yaw * 180.0 / std::numbers::pi}});
+  }
+  json rejected = json::object();
+  for (int t = 0; t < kPlacementTests; ++t) {
+    rejected[placement_test_name(PlacementTest(t))] = r.rejected[size_t(t)];
+  }
+  const Model& o = object.model();
+  return {
+      {"object", o.source},
+      {"env", env.model().source},
+      {"placements", placements},
+      {"rejected", rejected},
+      {"candidates", r.candidates},
+      {"evaluated", r.evaluated},
+      {"click", {{"surface_point", vec(r.p_WK)}, {"env_cluster", r.click_cluster}}},
+      {"env_clusters", r.env_clusters},
+      {"object_clusters", r.object_clusters},
+      {"cog",
+       {{"point_O", vec(o.centroid())}, {"of", o.stats.volume_centroid ? "volume" : "surface"}}},
+      {"note", r.note},
+      {"time_s", r.time_s}};
+}
+
+std::string placement_text(const PlacementModel& object, const PlacementModel& env,
+                           const PlacementResult& r) {
+  std::ostringstream out;
+  out << "object       " << object.model().source << " (" << r.object_clusters.size()
+      << " contact clusters)\n";
+  out << "env          " << env.model().source << " (click on cluster " << r.click_cluster << ", "
+      << r.env_clusters.size() << " tried)\n";
+  out << "candidates   " << r.candidates << " (" << r.evaluated << " tested; rejected:";
+  for (int t = 0; t < kPlacementTests; ++t) {
+    out << " " << r.rejected[size_t(t)] << " " << placement_test_name(PlacementTest(t));
+  }
+  char time[64];
+  std::snprintf(time, sizeof time, "%.3f", r.time_s * 1e3);
+  out << ")\ntime         " << time << " ms\n";
+  if (r.placements.empty()) {
+    out << "placements   none: " << r.note << "\n";
+    return out.str();
+  }
+  out << "placements   " << r.placements.size() << ", best first\n";
+  out << "  kind  object env   yaw   position (m)                    margin    clearance  "
+         "click\n";
+  for (size_t k = 0; k < std::min<size_t>(10, r.placements.size()); ++k) {
+    const Placement& p = r.placements[k];
+    const Eigen::Vector3d t = p.X_WO.translation();
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "  %-5s %6d %5d %5.0f  [%8.4f, %8.4f, %8.4f]  %8.4f  %9.4f  %6.4f%s\n",
+                  placement_kind_name(p.kind), p.object_cluster, p.env_cluster,
+                  p.yaw * 180.0 / std::numbers::pi, t.x(), t.y(), t.z(), p.margin, p.clearance,
+                  p.click_distance, p.at_click ? "" : " (ECoG)");
+    out << line;
+  }
+  if (r.placements.size() > 10) {
+    out << "  ... " << r.placements.size() - 10 << " more (see --json)\n";
+  }
+  return out.str();
+}
+
+}  // namespace plinth

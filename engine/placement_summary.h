@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/placement.h"
+
+namespace plinth {
+
+/// A placement query's answer as JSON (the `plinth place --json` format): placements (position
+/// and quaternion [x, y, z, w] of X_WO, clusters, kind, contact, margin, clearance,
+/// click_distance, at_click, yaw_deg), rejected counts per test, candidates, evaluated, the
+/// click's surface point and cluster, the clusters tried, the CoG used, note and time_s.
+nlohmann::json placement_json(const PlacementModel& object, const PlacementModel& env,
+                              const PlacementResult& result);
+
+/// A few lines of text for a terminal: the best placements and the rejection counts.
+std::string placement_text(const PlacementModel& object, const PlacementModel& env,
+                           const PlacementResult& result);
+
+}  // namespace plinth
