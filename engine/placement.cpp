@@ -62,10 +62,20 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
     face_closed_[size_t(f)] = closed[size_t(component[size_t(f)])];
   }
 
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    bounds_.extend(mesh.V.row(v).transpose());
+  }
   const size_t nc = clusters_.clusters.size();
   sample_once_ = std::make_unique<std::once_flag[]>(nc);
   samples_.resize(nc);
   clearance_.resize(nc);
+}
+
+Eigen::Vector3d PlacementModel::face_normal(int32_t f) const {
+  const MatX3d& V = model_.mesh.V;
+  const MatX3i& F = model_.mesh.F;
+  const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+  return (b - a).cross(c - a).normalized();
 }
 
 PlaneFrame PlacementModel::plane(int32_t c) const {
@@ -191,12 +201,14 @@ struct Outcome {
 
 // a ray sample on the common plane and what its two rays found
 struct RaySample {
-  Eigen::Vector2d p_E;     // in the environment cluster's plane coordinates (u, w about CoG)
-  bool from_object;        // one of the object cluster's own samples
-  double z_object = 0;     // object surface height along n_E (known for object samples)
-  bool on_env = false;     // the downward ray's first hit is the environment cluster
-  bool on_object = false;  // the upward ray's first hit is the object cluster
-  double z_env = 0;        // environment surface height along n_E
+  Eigen::Vector2d p_E;      // in the environment cluster's plane coordinates (u, w about CoG)
+  bool from_object;         // one of the object cluster's own samples
+  bool hit_env = false;     // the downward ray met the environment within the window
+  bool hit_object = false;  // the upward ray met the object (known for object samples)
+  bool on_env = false;      // ... and its first hit is the environment cluster
+  bool on_object = false;   // ... and its first hit is the object cluster
+  double z_env = 0;         // environment surface height along n_E at the first hit
+  double z_object = 0;      // object surface height along n_E at the first hit
 };
 
 // the object's pose for a candidate: its cluster's normal against n_E, turned by yaw, its
@@ -249,6 +261,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     RaySample r;
     r.p_E = Eigen::Vector2d(d.dot(e.u_M), d.dot(e.w_M));
     r.from_object = true;
+    r.hit_object = true;
     r.on_object = true;
     r.z_object = -s.offset;
     samples.push_back(r);
@@ -310,43 +323,56 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   std::vector<RayScene::BatchHit> down_hits(down.size()), up_hits(upward.size());
   env.rays().intersect(down, down_hits);
   object.rays().intersect(upward, up_hits);
+  const double cos_coplanar = std::cos(options.coplanar_angle);
   const std::vector<int32_t>& env_face_cluster = env.clusters().face_cluster;
   const std::vector<int32_t>& object_face_cluster = object.clusters().face_cluster;
   for (size_t k = 0; k < samples.size(); ++k) {
     RaySample& r = samples[k];
-    if (down_hits[k].face >= 0 && env_face_cluster[size_t(down_hits[k].face)] == e.id) {
-      r.on_env = true;
+    if (down_hits[k].face >= 0) {
+      const int32_t f = down_hits[k].face;
+      r.hit_env = true;
       r.z_env = h - double(down_hits[k].t);
+      r.on_env =
+          env_face_cluster[size_t(f)] == e.id || (std::abs(r.z_env) <= options.coplanar_slab &&
+                                                  env.face_normal(f).dot(n_E) >= cos_coplanar);
     }
     if (k >= n_object) {
       const RayScene::BatchHit& up = up_hits[k - n_object];
-      if (up.face >= 0 && object_face_cluster[size_t(up.face)] == o.id) {
-        r.on_object = true;
+      if (up.face >= 0) {
+        r.hit_object = true;
         r.z_object = -h + double(up.t);
+        r.on_object = object_face_cluster[size_t(up.face)] == o.id ||
+                      (std::abs(r.z_object) <= options.coplanar_slab &&
+                       (X_WO.linear() * object.face_normal(up.face)).dot(-n_E) >= cos_coplanar);
       }
     }
   }
 
   // inclusion (Theorem 2): every sample of the contained side lands on the other cluster; the
   // environment side only across the middle of the object's footprint along its long axis
+  // (up to inclusion_tolerance of them may miss: dropouts and bumps of captured surfaces)
   auto object_in_env = [&] {
-    return std::all_of(samples.begin(), samples.end(),
-                       [](const RaySample& r) { return !r.on_object || r.on_env; });
+    int64_t tested = 0, missed = 0;
+    for (const RaySample& r : samples) {
+      if (r.on_object) {
+        ++tested;
+        missed += r.on_env ? 0 : 1;
+      }
+    }
+    return tested > 0 && double(missed) <= options.inclusion_tolerance * double(tested);
   };
   auto env_in_object = [&] {
     const double mid_lo = a_lo + 0.1 * (a_hi - a_lo), mid_hi = a_hi - 0.1 * (a_hi - a_lo);
-    int tested = 0;
+    int64_t tested = 0, missed = 0;
     for (size_t k = n_object; k < samples.size(); ++k) {
       const RaySample& r = samples[k];
       const double a = (r.p_E - rect.center).dot(A);
       if (r.on_env && a >= mid_lo && a <= mid_hi) {
         ++tested;
-        if (!r.on_object) {
-          return false;
-        }
+        missed += r.on_object ? 0 : 1;
       }
     }
-    return tested > 0;
+    return tested > 0 && double(missed) <= options.inclusion_tolerance * double(tested);
   };
   const bool included = (rule.object_in_env ? object_in_env() : true) &&
                         (rule.env_in_object ? env_in_object() : true) &&
@@ -356,13 +382,63 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     return out;
   }
 
-  // support: the samples on both clusters; the touching lift; their convex hull
-  std::vector<Eigen::Vector2d> support;
+  // the touching lift: the largest overlap of object over environment wherever both rays met
+  // a surface, on the samples so far and on a coarser grid over the whole object's footprint
+  // within the environment cluster's rectangle (a curved handle dips lower beside its own
+  // cluster and meets a bar there)
   double lift = -std::numeric_limits<double>::infinity();
+  for (const RaySample& r : samples) {
+    if (r.hit_env && r.hit_object) {
+      lift = std::max(lift, r.z_env - r.z_object);
+    }
+  }
+  {
+    const Eigen::AlignedBox3d& box_O = object.bounds();
+    double fa_lo = std::numeric_limits<double>::infinity(), fa_hi = -fa_lo, fb_lo = fa_lo,
+           fb_hi = -fa_lo;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d d = X_WO * box_O.corner(Eigen::AlignedBox3d::CornerType(k)) - e.p_MC;
+      const Eigen::Vector2d q = Eigen::Vector2d(d.dot(e.u_M), d.dot(e.w_M)) - rect.center;
+      fa_lo = std::min(fa_lo, q.dot(A));
+      fa_hi = std::max(fa_hi, q.dot(A));
+      fb_lo = std::min(fb_lo, q.dot(B));
+      fb_hi = std::max(fb_hi, q.dot(B));
+    }
+    fa_lo = std::max(fa_lo, -half_a);
+    fa_hi = std::min(fa_hi, half_a);
+    fb_lo = std::max(fb_lo, -half_b);
+    fb_hi = std::min(fb_hi, half_b);
+    if (fa_lo <= fa_hi && fb_lo <= fb_hi) {
+      const double spacing = std::max(std::max(fa_hi - fa_lo, fb_hi - fb_lo) / 32.0, 1e-3);
+      const int na = std::clamp(int(std::ceil((fa_hi - fa_lo) / spacing)) + 1, 2, 33);
+      const int nb = std::clamp(int(std::ceil((fb_hi - fb_lo) / spacing)) + 1, 2, 33);
+      std::vector<RayScene::Ray> lift_down, lift_up;
+      for (int i = 0; i < na; ++i) {
+        for (int j = 0; j < nb; ++j) {
+          const double a = fa_lo + (i + 0.5) / na * (fa_hi - fa_lo);
+          const double b = fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo);
+          const Eigen::Vector3d p_W = on_plane(rect.center + a * A + b * B);
+          lift_down.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
+          lift_up.push_back({(X_OW * (p_W - h * n_E)).cast<float>(),
+                             (X_OW.linear() * n_E).cast<float>(), float(2 * h)});
+        }
+      }
+      std::vector<RayScene::BatchHit> hd(lift_down.size()), hu(lift_up.size());
+      env.rays().intersect(lift_down, hd);
+      object.rays().intersect(lift_up, hu);
+      for (size_t k = 0; k < hd.size(); ++k) {
+        if (hd[k].face >= 0 && hu[k].face >= 0) {
+          lift = std::max(lift, (h - double(hd[k].t)) - (-h + double(hu[k].t)));
+        }
+      }
+    }
+  }
+
+  // support: the samples on both clusters, and their convex hull
+  std::vector<Eigen::Vector2d> support;
   for (const RaySample& r : samples) {
     if (r.on_env && r.on_object) {
       support.push_back(r.p_E);
-      lift = std::max(lift, r.z_env - r.z_object);
     }
   }
   if (support.empty()) {
@@ -380,23 +456,31 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const Eigen::Vector3d d_Q = p_WQ - e.p_MC;
   const double margin =
       convex_polygon_margin(hull, Eigen::Vector2d(d_Q.dot(e.u_M), d_Q.dot(e.w_M)));
+  // a hang trusts the paper's rule (the object swings into balance) only when the object's
+  // cluster can hook the support, not being CONVEX; a convex patch must hold like a rest does
   const PlacementKind kind = t < 0 ? PlacementKind::kHang : PlacementKind::kRest;
-  if (kind == PlacementKind::kRest && margin < options.min_margin - 1e-9) {
+  const bool hooks = kind == PlacementKind::kHang && o.convexity != Convexity::kConvex;
+  if (!hooks && margin < options.min_margin - 1e-9) {
     out.rejected_by = PlacementTest::kStability;
     return out;
   }
 
-  // collision: the touching pose lifted by the margin, then the parity test for an object
-  // wholly inside a closed part of the environment
+  // collision: the touching pose lifted by the margin
+  if (meshes_collide(
+          object.collision(),
+          [&] {
+            Eigen::Isometry3d X = X_WO;
+            X.translation() += (lift + options.lift_margin) * n_E;
+            return X;
+          }(),
+          env.collision(), Eigen::Isometry3d::Identity())) {
+    out.rejected_by = PlacementTest::kCollision;
+    return out;
+  }
   Eigen::Isometry3d X_WO_touch = X_WO;
   X_WO_touch.translation() += lift * n_E;
   Eigen::Isometry3d X_WO_lifted = X_WO_touch;
   X_WO_lifted.translation() += options.lift_margin * n_E;
-  if (meshes_collide(object.collision(), X_WO_lifted, env.collision(),
-                     Eigen::Isometry3d::Identity())) {
-    out.rejected_by = PlacementTest::kCollision;
-    return out;
-  }
   const Eigen::Vector3d p_WV = X_WO_lifted * object.model().mesh.V.row(0).transpose();
   if (env.inside_solid(p_WV)) {
     out.rejected_by = PlacementTest::kCollision;

@@ -54,6 +54,12 @@ class PlacementModel {
   /// first use.
   const std::vector<SurfaceSample>& samples(int32_t c) const;
 
+  /// The mesh's bounding box in its own frame.
+  const Eigen::AlignedBox3d& bounds() const { return bounds_; }
+
+  /// The unit normal of face f as it winds (zero for a degenerate face).
+  Eigen::Vector3d face_normal(int32_t f) const;
+
   /// The plane frame of cluster c: origin at its CoG, n its outward normal.
   PlaneFrame plane(int32_t c) const;
 
@@ -73,6 +79,7 @@ class PlacementModel {
   ClusteredModel clusters_;
   RayScene rays_;
   CollisionMesh collision_;
+  Eigen::AlignedBox3d bounds_;
   std::vector<uint8_t> face_closed_;     // #F: the face's component is closed
   std::vector<int32_t> face_component_;  // #F
   int32_t components_ = 0;
@@ -108,6 +115,14 @@ struct PlacementOptions {
   /// Half the window of the inclusion and support rays about the common plane, metres: more than
   /// the clusters' slab thickness (5 mm) on both sides.
   double ray_window = 0.012;
+  /// Inclusion holds when at most this fraction of the contained side's samples land off the
+  /// other cluster (captured surfaces have dropouts and bumps; 0 is the paper's strict test).
+  double inclusion_tolerance = 0.1;
+  /// A ray sample lands on a cluster when its first hit is one of the cluster's faces, or a face
+  /// coplanar with it: within coplanar_slab of the common plane and coplanar_angle of its normal
+  /// (a noisy captured table breaks into many small coplanar clusters that hold together).
+  double coplanar_slab = 0.005;
+  double coplanar_angle = 30.0 * 3.14159265358979323846 / 180.0;
   /// Points on the object (frame O) whose clusters are the only contact candidates; empty: every
   /// contact cluster (those above the minimum area).
   std::vector<Eigen::Vector3d> contact_points_O;
@@ -155,7 +170,8 @@ struct PlacementResult {
 /// environment cluster and CC ⊃ CV, NC ⊃ CV test the environment cluster across its width
 /// where the object cluster spans it (a bar through a handle), NC-NC either way; stability (the
 /// hanging rule, then Algorithm 1 on the convex hull of the samples supported by both clusters,
-/// with the support's slope within friction); collision (FCL, the touching pose lifted by
+/// with the support's slope within friction; a hang needs an object cluster that is not CONVEX,
+/// else it must pass Algorithm 1 too); collision (FCL, the touching pose lifted by
 /// lift_margin) and the parity test against closed environment parts.
 ///
 /// Throws InputError naming the environment when the click is farther than click_tolerance from

@@ -180,6 +180,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   place
+      ->add_option("--inclusion-tolerance", place_options.inclusion_tolerance,
+                   "Fraction of the contained cluster's samples that may land off the other "
+                   "(0: the paper's strict test)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  place
       ->add_option("--min-margin", place_options.min_margin,
                    "Smallest stability margin of a resting placement, metres")
       ->capture_default_str();

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "datasets/generated/box_union.h"
+#include "engine/datasets_path.h"
 #include "engine/error.h"
 #include "tests/test_files.h"
 
@@ -332,6 +333,64 @@ TEST(Placement, AnObjectWhollyInsideASolidIsRejectedAndOneInACavityIsNot) {
   const PlacementResult in_cavity = place(*cube, *shell, {0, 0, 0.05});
   ASSERT_EQ(in_cavity.placements.size(), 1u) << in_cavity.note;
   EXPECT_NEAR(lowest_z(*cube, in_cavity.placements[0]), 0.05, 1e-6);
+}
+
+// ---- real data (skipped where ../shared/datasets is absent) ----
+
+TEST(PlacementRealData, TheYcbMugHangsByItsHandleOnAThinBar) {
+  const auto root = shared_datasets();
+  if (!root) {
+    GTEST_SKIP() << "shared datasets not found";
+  }
+  const auto mug = prepare((*root / "ycb/025_mug.ply").string());
+  const auto bar = prepare("gen:bar_on_posts:bar=0.003,post=0.003");
+  PlacementOptions options;
+  options.all = true;
+  const Eigen::Vector3d click(0.05, 0.0, 0.3);
+  const PlacementResult r = place(*mug, *bar, click, options);
+  const auto hang = std::find_if(r.placements.begin(), r.placements.end(),
+                                 [](const Placement& p) { return p.kind == PlacementKind::kHang; });
+  ASSERT_NE(hang, r.placements.end()) << r.note;
+  // by a patch inside the handle (the handle is on +x, its opening at x in [0.025, 0.041]),
+  // facing down, with the CoG below the bar
+  const Cluster& k = mug->clusters().clusters[size_t(hang->object_cluster)];
+  EXPECT_GT(k.p_MC.x(), 0.02);
+  EXPECT_LT(k.n_M.z(), -0.9);
+  EXPECT_NE(k.convexity, Convexity::kConvex);
+  EXPECT_LT(cog_W(*mug, *hang).z(), 0.3);
+  // that patch alone, given by a point on it
+  options.contact_points_O = {k.p_MC};
+  const PlacementResult given = place(*mug, *bar, click, options);
+  EXPECT_TRUE(std::any_of(given.placements.begin(), given.placements.end(),
+                          [](const Placement& p) { return p.kind == PlacementKind::kHang; }));
+}
+
+TEST(PlacementRealData, ACanOnTheCapturedTableAtAFreeSpotAndNotWhereTheMugIs) {
+  const auto root = shared_datasets();
+  if (!root) {
+    GTEST_SKIP() << "shared datasets not found";
+  }
+  // the stereo cloud is in the camera's frame: gravity against the table's normal
+  const auto can = prepare((*root / "ycb/005_tomato_soup_can.ply").string());
+  const auto cloud = prepare((*root / "clouds/table_scene_mug_stereo_textured.pcd").string());
+  PlacementOptions options;
+  options.gravity_W = Eigen::Vector3d(-0.0156, 0.8367, 0.5475);
+  // a free spot on the table: the can stands on an end, over the click
+  const PlacementResult free_spot = place(*can, *cloud, {0.244, 0.029, 0.931}, options);
+  ASSERT_EQ(free_spot.placements.size(), 1u) << free_spot.note;
+  const Placement& p = free_spot.placements[0];
+  EXPECT_TRUE(p.at_click);
+  EXPECT_GT(std::abs(can->clusters().clusters[size_t(p.object_cluster)].n_M.z()), 0.99);
+  EXPECT_GT(p.margin, 0.02);
+  // just in front of the captured mug, on the table: the can's base collides with the mug
+  options.contact_points_O = {Eigen::Vector3d(-0.0093, 0.0842, 0.0)};
+  options.all = true;
+  const PlacementResult at_mug = place(*can, *cloud, {0.061, 0.14, 0.752}, options);
+  EXPECT_TRUE(at_mug.placements.empty());
+  EXPECT_EQ(at_mug.rejected[size_t(PlacementTest::kCollision)], at_mug.candidates);
+  // the same base at the free spot is fine
+  const PlacementResult base_free = place(*can, *cloud, {0.244, 0.029, 0.931}, options);
+  EXPECT_EQ(int64_t(base_free.placements.size()), base_free.candidates);
 }
 
 }  // namespace
