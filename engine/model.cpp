@@ -29,6 +29,48 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+Soup read_source(const std::string& source);
+
+// the model files of a folder (by extension, sorted by name), read as one soup of parts
+Soup read_folder(const std::string& folder) {
+  static const std::vector<std::string> model_extensions = {".off",  ".ply", ".obj", ".stl", ".glb",
+                                                            ".gltf", ".dae", ".fbx", ".3ds"};
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    const std::string ext = lower_extension(entry.path().string());
+    if (entry.is_regular_file() && std::find(model_extensions.begin(), model_extensions.end(),
+                                             ext) != model_extensions.end()) {
+      files.push_back(entry.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) {
+    throw InputError(folder,
+                     "a folder with no model files (.off, .ply, .obj, .stl, .glb, "
+                     ".gltf, .dae, .fbx, .3ds)");
+  }
+  // each file's parts, named after the file, their faces numbered on across files
+  Soup soup;
+  soup.format = "folder of " + std::to_string(files.size()) + " files";
+  int64_t faces = 0;
+  for (const std::string& file : files) {
+    Soup one = read_source(file);
+    if (one.is_cloud) {
+      throw InputError(file, "a point cloud in a folder of meshes: load clouds on their own");
+    }
+    const std::string stem = std::filesystem::path(file).filename().string();
+    for (SoupPart& part : one.parts) {
+      part.name = one.parts.size() == 1 ? stem : stem + ":" + part.name;
+      for (int64_t& f : part.file_face) {
+        f += faces;
+      }
+      faces += int64_t(part.num_faces());
+      soup.parts.push_back(std::move(part));
+    }
+  }
+  return soup;
+}
+
 // read any supported source into a soup
 Soup read_source(const std::string& source) {
   // generated models
@@ -52,6 +94,12 @@ Soup read_source(const std::string& source) {
       part.file_face.push_back(f);
     }
     return soup;
+  }
+
+  // a folder: its model files as parts of one scene
+  std::error_code ec;
+  if (std::filesystem::is_directory(source, ec)) {
+    return read_folder(source);
   }
 
   // files: plinth's own strict readers where it has one, assimp for the rest

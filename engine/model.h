@@ -80,7 +80,8 @@ struct Model {
 };
 
 /// Load any model: a file (.off and .ply by plinth's strict readers, .pcd point clouds, and
-/// everything else through assimp) or a generated model `gen:NAME[:key=value,...]`.
+/// everything else through assimp), a folder (its mesh files, sorted by name, as the parts of
+/// one scene: a MORSE room) or a generated model `gen:NAME[:key=value,...]`.
 /// Throws InputError naming the file for every problem with the input.
 Model load_model(const std::string& source, const LoadOptions& options = {});
 

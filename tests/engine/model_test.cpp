@@ -177,11 +177,51 @@ TEST(LoadModel, GeneratedSpecsAndTheirErrors) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("value of side")));
 }
 
-TEST(LoadModel, MissingFileAndFolder) {
+TEST(LoadModel, MissingFileAndEmptyFolder) {
   EXPECT_THAT([] { load_model("/nonexistent/x.off"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("no such file")));
+  test::write_file("notes.txt", "not a model");
   EXPECT_THAT([] { load_model(test::temp_dir().string()); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("is a folder")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("a folder with no model files")));
+}
+
+TEST(LoadModel, AFolderIsOneSceneOfItsModelFiles) {
+  // two cubes apart, a text file that is skipped; parts named after their files
+  test::write_file("a.off", kCubeOff);
+  const std::string b = R"(OFF
+8 6 0
+3 0 0
+4 0 0
+4 1 0
+3 1 0
+3 0 1
+4 0 1
+4 1 1
+3 1 1
+4 0 3 2 1
+4 4 5 6 7
+4 0 1 5 4
+4 2 3 7 6
+4 1 2 6 5
+4 3 0 4 7
+)";
+  test::write_file("b.off", b);
+  test::write_file("_stats.txt", "skipped");
+  LoadOptions keep;
+  keep.parts = PartMode::kKeep;
+  const Model m = load_model(test::temp_dir().string(), keep);
+  EXPECT_EQ(m.format, "folder of 2 files");
+  EXPECT_EQ(m.stats.parts, 2);
+  EXPECT_EQ(m.stats.triangles, 24);
+  EXPECT_EQ(m.mesh.file_faces, 12);
+  ASSERT_EQ(m.mesh.part_names.size(), 2u);
+  EXPECT_EQ(m.mesh.part_names[0], "a.off");
+  EXPECT_EQ(m.mesh.part_names[1], "b.off");
+  EXPECT_NEAR(*m.stats.volume, 8.0 + 1.0, 1e-12);
+  // a bad file in the folder is named
+  test::write_file("c.off", "OFF\n8 6 0\n1 2\n");
+  EXPECT_THAT([] { load_model(test::temp_dir().string()); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("c.off")));
 }
 
 }  // namespace
