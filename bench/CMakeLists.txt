@@ -13,6 +13,8 @@ endfunction()
 
 plinth_add_benchmark(model_bench)
 plinth_add_benchmark(cluster_bench)
+plinth_add_benchmark(place_bench)
+target_link_libraries(place_bench PRIVATE embree)
 # the peer: CGAL's VSA, in its own translation unit
 target_sources(cluster_bench PRIVATE vsa_peer.cpp)
 target_link_libraries(cluster_bench PRIVATE CGAL::CGAL)
@@ -23,6 +25,9 @@ add_custom_target(bench-run
           --benchmark_out_format=json --benchmark_repetitions=3
           --benchmark_report_aggregates_only=true
   COMMAND $<TARGET_FILE:cluster_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/cluster_bench.json
+          --benchmark_out_format=json --benchmark_repetitions=3
+          --benchmark_report_aggregates_only=true
+  COMMAND $<TARGET_FILE:place_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/place_bench.json
           --benchmark_out_format=json --benchmark_repetitions=3
           --benchmark_report_aggregates_only=true
   DEPENDS ${PLINTH_BENCH_TARGETS}

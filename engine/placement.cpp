@@ -267,9 +267,78 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     samples.push_back(r);
   }
   const size_t n_object = samples.size();
+  if (n_object == 0) {
+    out.rejected_by = PlacementTest::kInclusion;
+    return out;
+  }
 
-  // the environment grid: inside the environment cluster's rectangle, over the object's
-  // footprint; across the whole width where the environment must lie within the object
+  // rays for samples [begin, end): down onto the environment, and up onto the object for the
+  // environment's own samples (the object's are on their cluster by construction)
+  const double cos_coplanar = std::cos(options.coplanar_angle);
+  const std::vector<int32_t>& env_face_cluster = env.clusters().face_cluster;
+  const std::vector<int32_t>& object_face_cluster = object.clusters().face_cluster;
+  auto on_plane = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector3d(e.p_MC + p.x() * e.u_M + p.y() * e.w_M);
+  };
+  std::vector<RayScene::Ray> down, upward;
+  std::vector<RayScene::BatchHit> down_hits, up_hits;
+  auto cast = [&](size_t begin, size_t end) {
+    down.clear();
+    upward.clear();
+    for (size_t k = begin; k < end; ++k) {
+      const Eigen::Vector3d p_W = on_plane(samples[k].p_E);
+      down.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
+      if (!samples[k].from_object) {
+        upward.push_back({(X_OW * (p_W - h * n_E)).cast<float>(),
+                          (X_OW.linear() * n_E).cast<float>(), float(2 * h)});
+      }
+    }
+    down_hits.resize(down.size());
+    up_hits.resize(upward.size());
+    env.rays().intersect(down, down_hits);
+    object.rays().intersect(upward, up_hits);
+    size_t u = 0;
+    for (size_t k = begin; k < end; ++k) {
+      RaySample& r = samples[k];
+      const RayScene::BatchHit& dh = down_hits[k - begin];
+      if (dh.face >= 0) {
+        r.hit_env = true;
+        r.z_env = h - double(dh.t);
+        r.on_env = env_face_cluster[size_t(dh.face)] == e.id ||
+                   (std::abs(r.z_env) <= options.coplanar_slab &&
+                    env.face_normal(dh.face).dot(n_E) >= cos_coplanar);
+      }
+      if (!r.from_object) {
+        const RayScene::BatchHit& uh = up_hits[u++];
+        if (uh.face >= 0) {
+          r.hit_object = true;
+          r.z_object = -h + double(uh.t);
+          r.on_object = object_face_cluster[size_t(uh.face)] == o.id ||
+                        (std::abs(r.z_object) <= options.coplanar_slab &&
+                         (X_WO.linear() * object.face_normal(uh.face)).dot(-n_E) >= cos_coplanar);
+        }
+      }
+    }
+  };
+  const double allowed_misses = options.inclusion_tolerance * double(n_object);
+
+  // the object's samples first, 32 at a time (boundary vertices lead, and miss first): a
+  // strict CV ⊂ CC or CV ⊂ NC ends as soon as too many have missed
+  int64_t object_misses = 0;
+  for (size_t begin = 0; begin < n_object; begin += 32) {
+    const size_t end = std::min(n_object, begin + 32);
+    cast(begin, end);
+    for (size_t k = begin; k < end; ++k) {
+      object_misses += samples[k].on_env ? 0 : 1;
+    }
+    if (rule.object_in_env && double(object_misses) > allowed_misses) {
+      out.rejected_by = PlacementTest::kInclusion;
+      return out;
+    }
+  }
+  const bool object_included = double(object_misses) <= allowed_misses;
+
+  // the object's footprint in the environment cluster's rectangle axes
   const Rectangle2d& rect = e.rectangle;
   const bool long_first = rect.size.x() >= rect.size.y();
   const Eigen::Vector2d A = long_first ? rect.axis : Eigen::Vector2d(-rect.axis.y(), rect.axis.x());
@@ -284,8 +353,14 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     b_lo = std::min(b_lo, q.dot(B));
     b_hi = std::max(b_hi, q.dot(B));
   }
-  const bool env_side = rule.env_in_object || rule.either;
-  if (n_object > 0) {
+
+  // the environment grid, where the object's samples do not settle it: CV-CV (the overlap is the
+  // support) and where the environment must lie within the object. Inside the environment
+  // cluster's rectangle, over the object's footprint; across the whole width when the
+  // environment must lie within the object
+  const bool env_side = rule.env_in_object || (rule.either && !object_included);
+  const bool cv_cv = !rule.object_in_env && !rule.env_in_object && !rule.either;
+  if (env_side || cv_cv) {
     const double spacing = std::max(std::min(a_hi - a_lo, b_hi - b_lo) / 12.0, 5e-4);
     const double ga_lo = std::max(a_lo, -half_a), ga_hi = std::min(a_hi, half_a);
     const double gb_lo = env_side ? -half_b : std::max(b_lo, -half_b);
@@ -296,71 +371,21 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       for (int i = 0; i < na; ++i) {
         for (int j = 0; j < nb; ++j) {
           // nodes a hair inside the range ends
-          const double ta = (i + 0.5) / na, tb = (j + 0.5) / nb;
-          const double a = ga_lo + ta * (ga_hi - ga_lo), b = gb_lo + tb * (gb_hi - gb_lo);
+          const double a = ga_lo + (i + 0.5) / na * (ga_hi - ga_lo);
+          const double b = gb_lo + (j + 0.5) / nb * (gb_hi - gb_lo);
           RaySample r;
           r.p_E = rect.center + a * A + b * B;
           r.from_object = false;
           samples.push_back(r);
         }
       }
+      cast(n_object, samples.size());
     }
   }
 
-  // rays: down onto the environment for every sample, up onto the object for the grid's
-  std::vector<RayScene::Ray> down(samples.size()), upward(samples.size() - n_object);
-  auto on_plane = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector3d(e.p_MC + p.x() * e.u_M + p.y() * e.w_M);
-  };
-  for (size_t k = 0; k < samples.size(); ++k) {
-    const Eigen::Vector3d p_W = on_plane(samples[k].p_E);
-    down[k] = {(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)};
-    if (k >= n_object) {
-      upward[k - n_object] = {(X_OW * (p_W - h * n_E)).cast<float>(),
-                              (X_OW.linear() * n_E).cast<float>(), float(2 * h)};
-    }
-  }
-  std::vector<RayScene::BatchHit> down_hits(down.size()), up_hits(upward.size());
-  env.rays().intersect(down, down_hits);
-  object.rays().intersect(upward, up_hits);
-  const double cos_coplanar = std::cos(options.coplanar_angle);
-  const std::vector<int32_t>& env_face_cluster = env.clusters().face_cluster;
-  const std::vector<int32_t>& object_face_cluster = object.clusters().face_cluster;
-  for (size_t k = 0; k < samples.size(); ++k) {
-    RaySample& r = samples[k];
-    if (down_hits[k].face >= 0) {
-      const int32_t f = down_hits[k].face;
-      r.hit_env = true;
-      r.z_env = h - double(down_hits[k].t);
-      r.on_env =
-          env_face_cluster[size_t(f)] == e.id || (std::abs(r.z_env) <= options.coplanar_slab &&
-                                                  env.face_normal(f).dot(n_E) >= cos_coplanar);
-    }
-    if (k >= n_object) {
-      const RayScene::BatchHit& up = up_hits[k - n_object];
-      if (up.face >= 0) {
-        r.hit_object = true;
-        r.z_object = -h + double(up.t);
-        r.on_object = object_face_cluster[size_t(up.face)] == o.id ||
-                      (std::abs(r.z_object) <= options.coplanar_slab &&
-                       (X_WO.linear() * object.face_normal(up.face)).dot(-n_E) >= cos_coplanar);
-      }
-    }
-  }
-
-  // inclusion (Theorem 2): every sample of the contained side lands on the other cluster; the
-  // environment side only across the middle of the object's footprint along its long axis
-  // (up to inclusion_tolerance of them may miss: dropouts and bumps of captured surfaces)
-  auto object_in_env = [&] {
-    int64_t tested = 0, missed = 0;
-    for (const RaySample& r : samples) {
-      if (r.on_object) {
-        ++tested;
-        missed += r.on_env ? 0 : 1;
-      }
-    }
-    return tested > 0 && double(missed) <= options.inclusion_tolerance * double(tested);
-  };
+  // inclusion (Theorem 2): the environment within the object across the middle of the
+  // object's footprint along its long axis (up to inclusion_tolerance may miss: dropouts and
+  // bumps of captured surfaces)
   auto env_in_object = [&] {
     const double mid_lo = a_lo + 0.1 * (a_hi - a_lo), mid_hi = a_hi - 0.1 * (a_hi - a_lo);
     int64_t tested = 0, missed = 0;
@@ -374,9 +399,9 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     }
     return tested > 0 && double(missed) <= options.inclusion_tolerance * double(tested);
   };
-  const bool included = (rule.object_in_env ? object_in_env() : true) &&
+  const bool included = (rule.object_in_env ? object_included : true) &&
                         (rule.env_in_object ? env_in_object() : true) &&
-                        (rule.either ? object_in_env() || env_in_object() : true);
+                        (rule.either ? object_included || env_in_object() : true);
   if (!included) {
     out.rejected_by = PlacementTest::kInclusion;
     return out;
@@ -409,26 +434,26 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     fb_lo = std::max(fb_lo, -half_b);
     fb_hi = std::min(fb_hi, half_b);
     if (fa_lo <= fa_hi && fb_lo <= fb_hi) {
-      const double spacing = std::max(std::max(fa_hi - fa_lo, fb_hi - fb_lo) / 32.0, 1e-3);
-      const int na = std::clamp(int(std::ceil((fa_hi - fa_lo) / spacing)) + 1, 2, 33);
-      const int nb = std::clamp(int(std::ceil((fb_hi - fb_lo) / spacing)) + 1, 2, 33);
-      std::vector<RayScene::Ray> lift_down, lift_up;
+      // about 256 nodes, square cells of at least 1 mm: a thin bar gets a long row of them
+      const double ra = fa_hi - fa_lo, rb = fb_hi - fb_lo;
+      const double spacing = std::max({std::sqrt(ra * rb / 256.0), std::max(ra, rb) / 128.0, 1e-3});
+      const int na = std::clamp(int(std::ceil(ra / spacing)) + 1, 2, 129);
+      const int nb = std::clamp(int(std::ceil(rb / spacing)) + 1, 2, 129);
+      const size_t first = samples.size();
       for (int i = 0; i < na; ++i) {
         for (int j = 0; j < nb; ++j) {
           const double a = fa_lo + (i + 0.5) / na * (fa_hi - fa_lo);
           const double b = fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo);
-          const Eigen::Vector3d p_W = on_plane(rect.center + a * A + b * B);
-          lift_down.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
-          lift_up.push_back({(X_OW * (p_W - h * n_E)).cast<float>(),
-                             (X_OW.linear() * n_E).cast<float>(), float(2 * h)});
+          RaySample r;
+          r.p_E = rect.center + a * A + b * B;
+          r.from_object = false;
+          samples.push_back(r);
         }
       }
-      std::vector<RayScene::BatchHit> hd(lift_down.size()), hu(lift_up.size());
-      env.rays().intersect(lift_down, hd);
-      object.rays().intersect(lift_up, hu);
-      for (size_t k = 0; k < hd.size(); ++k) {
-        if (hd[k].face >= 0 && hu[k].face >= 0) {
-          lift = std::max(lift, (h - double(hd[k].t)) - (-h + double(hu[k].t)));
+      cast(first, samples.size());
+      for (size_t k = first; k < samples.size(); ++k) {
+        if (samples[k].hit_env && samples[k].hit_object) {
+          lift = std::max(lift, samples[k].z_env - samples[k].z_object);
         }
       }
     }

@@ -4,7 +4,6 @@
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <limits>
@@ -68,14 +67,12 @@ bool meshes_collide(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, const
   if (a.impl_->triangles == 0 || b.impl_->triangles == 0) {
     return false;
   }
-  // posed objects over the shared trees (FCL wants the world AABB recomputed after a pose)
-  fcl::CollisionObjectd object_a(a.impl_->bvh, X_WA.linear(), X_WA.translation());
-  fcl::CollisionObjectd object_b(b.impl_->bvh, X_WB.linear(), X_WB.translation());
-  object_a.computeAABB();
-  object_b.computeAABB();
+  // the geometry overloads: a CollisionObject would recompute (and write) the shared tree's
+  // bounding box over all its vertices on every construction
   fcl::CollisionRequestd request(1, false);
   fcl::CollisionResultd result;
-  fcl::collide(&object_a, &object_b, request, result);
+  fcl::collide(a.impl_->bvh.get(), fcl::Transform3d(X_WA.matrix()), b.impl_->bvh.get(),
+               fcl::Transform3d(X_WB.matrix()), request, result);
   return result.isCollision();
 }
 
@@ -84,13 +81,13 @@ double mesh_distance(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, cons
   if (a.impl_->triangles == 0 || b.impl_->triangles == 0) {
     return std::numeric_limits<double>::infinity();
   }
-  fcl::CollisionObjectd object_a(a.impl_->bvh, X_WA.linear(), X_WA.translation());
-  fcl::CollisionObjectd object_b(b.impl_->bvh, X_WB.linear(), X_WB.translation());
-  object_a.computeAABB();
-  object_b.computeAABB();
+  // 2% or 0.5 mm of error lets the traversal prune far pairs (exact distances cost 20x more)
   fcl::DistanceRequestd request;
+  request.rel_err = 0.02;
+  request.abs_err = 5e-4;
   fcl::DistanceResultd result;
-  fcl::distance(&object_a, &object_b, request, result);
+  fcl::distance(a.impl_->bvh.get(), fcl::Transform3d(X_WA.matrix()), b.impl_->bvh.get(),
+                fcl::Transform3d(X_WB.matrix()), request, result);
   return std::max(0.0, result.min_distance);
 }
 

@@ -40,8 +40,8 @@ class CollisionMesh {
 bool meshes_collide(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, const CollisionMesh& b,
                     const Eigen::Isometry3d& X_WB);
 
-/// The smallest distance between the two posed surfaces, metres; 0 when they intersect,
-/// infinity when either is empty.
+/// The smallest distance between the two posed surfaces, metres, within 2% or 0.5 mm (which
+/// lets the search prune); 0 when they intersect, infinity when either is empty.
 double mesh_distance(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, const CollisionMesh& b,
                      const Eigen::Isometry3d& X_WB);
 

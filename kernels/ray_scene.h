@@ -35,6 +35,9 @@ class RayScene {
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;
 
+  /// Embree's scene, for callers that trace it directly (benchmarks).
+  RTCScene handle() const { return scene_; }
+
   /// Closest hit of the ray origin + t dir, t in [0, t_max]; dir need not be unit length (t is
   /// then in units of |dir|).
   Hit intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,

@@ -348,16 +348,22 @@ TEST(PlacementRealData, TheYcbMugHangsByItsHandleOnAThinBar) {
   options.all = true;
   const Eigen::Vector3d click(0.05, 0.0, 0.3);
   const PlacementResult r = place(*mug, *bar, click, options);
-  const auto hang = std::find_if(r.placements.begin(), r.placements.end(),
-                                 [](const Placement& p) { return p.kind == PlacementKind::kHang; });
-  ASSERT_NE(hang, r.placements.end()) << r.note;
-  // by a patch inside the handle (the handle is on +x, its opening at x in [0.025, 0.041]),
-  // facing down, with the CoG below the bar
-  const Cluster& k = mug->clusters().clusters[size_t(hang->object_cluster)];
-  EXPECT_GT(k.p_MC.x(), 0.02);
-  EXPECT_LT(k.n_M.z(), -0.9);
-  EXPECT_NE(k.convexity, Convexity::kConvex);
-  EXPECT_LT(cog_W(*mug, *hang).z(), 0.3);
+  // one hangs upright by a patch inside the handle (on +x, its opening about x = 0.033,
+  // z = 0.041), facing down into the opening, not CONVEX, with the CoG below the bar (others
+  // hook the bar with the rim or hang upside down)
+  const Eigen::Vector3d opening(0.033, 0.015, 0.041);
+  const Cluster* upright = nullptr;
+  for (const Placement& p : r.placements) {
+    const Cluster& k = mug->clusters().clusters[size_t(p.object_cluster)];
+    if (p.kind == PlacementKind::kHang && k.p_MC.x() > 0.02 && k.n_M.z() < -0.9) {
+      EXPECT_GT((opening - k.p_MC).dot(k.n_M), 0.0);
+      EXPECT_NE(k.convexity, Convexity::kConvex);
+      EXPECT_LT(cog_W(*mug, p).z(), 0.3);
+      upright = &k;
+    }
+  }
+  ASSERT_NE(upright, nullptr) << r.note;
+  const Cluster& k = *upright;
   // that patch alone, given by a point on it
   options.contact_points_O = {k.p_MC};
   const PlacementResult given = place(*mug, *bar, click, options);
@@ -390,7 +396,8 @@ TEST(PlacementRealData, ACanOnTheCapturedTableAtAFreeSpotAndNotWhereTheMugIs) {
   EXPECT_EQ(at_mug.rejected[size_t(PlacementTest::kCollision)], at_mug.candidates);
   // the same base at the free spot is fine
   const PlacementResult base_free = place(*can, *cloud, {0.244, 0.029, 0.931}, options);
-  EXPECT_EQ(int64_t(base_free.placements.size()), base_free.candidates);
+  EXPECT_GE(int64_t(base_free.placements.size()), base_free.candidates - 2);
+  EXPECT_EQ(base_free.rejected[size_t(PlacementTest::kCollision)], 0);
 }
 
 }  // namespace

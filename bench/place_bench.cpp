@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// One placement query (engine/placement) for the YCB mug at a click on the TUM kitchen's small
+// table (all 102 parts, 94,916 triangles, one environment), warm: both models loaded, clustered
+// and prepared once. First feasible in rank order (the paper's planner) and every candidate
+// through every test (--all). Beside them, the ray throughput of the inclusion queries through
+// plinth's batches against raw rtcIntersect16 on random short rays over the same scene.
+#include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <random>
+
+#include "bench/bench_models.h"
+#include "engine/placement.h"
+
+namespace plinth::bench {
+namespace {
+
+// the small table's top in the kitchen (Table_Small.off: x 2.34..3.05, y 3.79..4.51, top 0.848)
+const Eigen::Vector3d kClick(2.69, 4.15, 0.848);
+
+struct Scene {
+  std::unique_ptr<PlacementModel> mug;
+  std::unique_ptr<PlacementModel> kitchen;
+};
+
+const BenchModel* find(const std::string& name) {
+  for (const BenchModel& b : bench_models()) {
+    if (b.name == name) {
+      return &b;
+    }
+  }
+  return nullptr;
+}
+
+// the prepared pair, built on first use
+const Scene& scene() {
+  static const Scene s = [] {
+    auto prepare = [](const BenchModel& b) {
+      Model m = b.model;
+      ClusteredModel c = cluster_model(m.mesh);
+      return std::make_unique<PlacementModel>(std::move(m), std::move(c));
+    };
+    return Scene{prepare(*find("ycb_mug")), prepare(*find("tum_kitchen"))};
+  }();
+  return s;
+}
+
+void BM_Place(benchmark::State& state, bool all) {
+  const Scene& s = scene();
+  PlacementOptions options;
+  options.all = all;
+  PlacementResult r = place(*s.mug, *s.kitchen, kClick, options);  // warm the lazy caches
+  for (auto _ : state) {
+    r = place(*s.mug, *s.kitchen, kClick, options);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["candidates"] = double(r.candidates);
+  state.counters["tested"] = double(r.evaluated);
+  state.counters["placements"] = double(r.placements.size());
+}
+
+// the inclusion rays of every candidate at the click: each object contact cluster's samples,
+// posed as the search poses them, cast down at the table in batches of 32
+std::vector<RayScene::Ray> inclusion_rays() {
+  const Scene& s = scene();
+  const RayScene::Closest at = s.kitchen->rays().closest_point(kClick, 0.02);
+  const Cluster& e =
+      s.kitchen->clusters().clusters[size_t(s.kitchen->clusters().face_cluster[size_t(at.face)])];
+  std::vector<RayScene::Ray> rays;
+  const double h = PlacementOptions{}.ray_window;
+  for (const Cluster& o : s.mug->clusters().clusters) {
+    if (!o.contact) {
+      continue;
+    }
+    const PlaneFrame plane = s.mug->plane(o.id);
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Matrix3d R =
+          Eigen::AngleAxisd(k * M_PI / 2, e.n_M).toRotationMatrix() *
+          Eigen::Quaterniond::FromTwoVectors(o.n_M, -e.n_M).toRotationMatrix();
+      const Eigen::Vector3d t = at.p - R * o.p_MC;
+      for (const SurfaceSample& q : s.mug->samples(o.id)) {
+        const Eigen::Vector3d p = R * (plane.origin + q.uw.x() * plane.u + q.uw.y() * plane.w) + t;
+        rays.push_back({(p + h * e.n_M).cast<float>(), (-e.n_M).cast<float>(), float(2 * h)});
+      }
+    }
+  }
+  return rays;
+}
+
+void BM_InclusionRays(benchmark::State& state) {
+  const std::vector<RayScene::Ray> rays = inclusion_rays();
+  std::vector<RayScene::BatchHit> hits(rays.size());
+  const RayScene& kitchen = scene().kitchen->rays();
+  for (auto _ : state) {
+    for (size_t b = 0; b < rays.size(); b += 32) {
+      const size_t n = std::min<size_t>(32, rays.size() - b);
+      kitchen.intersect(std::span(rays).subspan(b, n), std::span(hits).subspan(b, n));
+    }
+    benchmark::DoNotOptimize(hits.data());
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(rays.size()));
+  state.counters["rays"] = double(rays.size());
+}
+
+// raw Embree: rtcIntersect16 packets of random 24 mm rays with origins over the scene's box
+void BM_RawEmbree16(benchmark::State& state) {
+  const PlacementModel& kitchen = *scene().kitchen;
+  const Eigen::AlignedBox3d& box = kitchen.bounds();
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f), n(-1.0f, 1.0f);
+  const int packets = 4096;
+  std::vector<RTCRayHit16> batch(packets);
+  for (RTCRayHit16& p : batch) {
+    for (int k = 0; k < 16; ++k) {
+      Eigen::Vector3f d(n(rng), n(rng), n(rng));
+      d.normalize();
+      const Eigen::Vector3f o =
+          (box.min() +
+           (box.max() - box.min()).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng))))
+              .cast<float>();
+      p.ray.org_x[k] = o.x();
+      p.ray.org_y[k] = o.y();
+      p.ray.org_z[k] = o.z();
+      p.ray.dir_x[k] = d.x();
+      p.ray.dir_y[k] = d.y();
+      p.ray.dir_z[k] = d.z();
+      p.ray.tnear[k] = 0.0f;
+      p.ray.mask[k] = ~0u;
+      p.ray.flags[k] = 0;
+      p.ray.time[k] = 0.0f;
+    }
+  }
+  alignas(64) int valid[16];
+  std::fill(valid, valid + 16, -1);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  for (auto _ : state) {
+    for (RTCRayHit16& p : batch) {
+      for (int k = 0; k < 16; ++k) {
+        p.ray.tfar[k] = 0.024f;
+        p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid, kitchen.rays().handle(), &context, &p);
+    }
+    benchmark::DoNotOptimize(batch.data());
+  }
+  state.SetItemsProcessed(state.iterations() * packets * 16);
+}
+
+const bool registered = [] {
+  if (!find("ycb_mug") || !find("tum_kitchen")) {
+    return false;  // the shared datasets are absent
+  }
+  benchmark::RegisterBenchmark("Place/ycb_mug_on_tum_kitchen/first_feasible", BM_Place, false)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Place/ycb_mug_on_tum_kitchen/all", BM_Place, true)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Rays/inclusion_batches/tum_kitchen", BM_InclusionRays)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Rays/raw_rtcIntersect16/tum_kitchen", BM_RawEmbree16)
+      ->Unit(benchmark::kMillisecond);
+  return true;
+}();
+
+}  // namespace
+}  // namespace plinth::bench
