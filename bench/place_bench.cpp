@@ -58,6 +58,7 @@ void BM_Place(benchmark::State& state, bool all) {
   state.counters["candidates"] = double(r.candidates);
   state.counters["tested"] = double(r.evaluated);
   state.counters["placements"] = double(r.placements.size());
+  state.counters["rays"] = double(r.rays);
 }
 
 // the inclusion rays of every candidate at the click: each object contact cluster's samples,

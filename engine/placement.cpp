@@ -195,6 +195,7 @@ struct Candidate {
 // what the tests found for a candidate
 struct Outcome {
   bool feasible = false;
+  int64_t rays = 0;  // rays cast
   PlacementTest rejected_by = PlacementTest::kConvexity;
   Placement placement;
 };
@@ -297,6 +298,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     up_hits.resize(upward.size());
     env.rays().intersect(down, down_hits);
     object.rays().intersect(upward, up_hits);
+    out.rays += int64_t(down.size() + upward.size());
     size_t u = 0;
     for (size_t k = begin; k < end; ++k) {
       RaySample& r = samples[k];
@@ -354,6 +356,9 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     b_hi = std::max(b_hi, q.dot(B));
   }
 
+  // the middle of the object's footprint along the environment's long axis
+  const double mid_lo = a_lo + 0.1 * (a_hi - a_lo), mid_hi = a_hi - 0.1 * (a_hi - a_lo);
+
   // the environment grid, where the object's samples do not settle it: CV-CV (the overlap is the
   // support) and where the environment must lie within the object. Inside the environment
   // cluster's rectangle, over the object's footprint; across the whole width when the
@@ -368,9 +373,10 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     if (ga_lo <= ga_hi && gb_lo <= gb_hi) {
       const int na = std::clamp(int(std::ceil((ga_hi - ga_lo) / spacing)) + 1, 2, 24);
       const int nb = std::clamp(int(std::ceil((gb_hi - gb_lo) / spacing)) + 1, 2, 48);
-      for (int i = 0; i < na; ++i) {
-        for (int j = 0; j < nb; ++j) {
-          // nodes a hair inside the range ends
+      // nodes a hair inside the range ends, by columns from the outside in (0, nb-1, 1, ...)
+      for (int jj = 0; jj < nb; ++jj) {
+        const int j = jj % 2 == 0 ? jj / 2 : nb - 1 - jj / 2;
+        for (int i = 0; i < na; ++i) {
           const double a = ga_lo + (i + 0.5) / na * (ga_hi - ga_lo);
           const double b = gb_lo + (j + 0.5) / nb * (gb_hi - gb_lo);
           RaySample r;
@@ -379,7 +385,26 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
           samples.push_back(r);
         }
       }
-      cast(n_object, samples.size());
+      if (!env_side) {
+        cast(n_object, samples.size());
+      } else {
+        // farthest across first (the columns' order), where a too-wide environment shows; 64
+        // at a time, ending once more have missed than the tolerance allows of all of them
+        const double allowed = options.inclusion_tolerance * double(samples.size() - n_object);
+        int64_t misses = 0;
+        for (size_t begin = n_object; begin < samples.size(); begin += 64) {
+          const size_t end = std::min(samples.size(), begin + 64);
+          cast(begin, end);
+          for (size_t k = begin; k < end; ++k) {
+            const double a = (samples[k].p_E - rect.center).dot(A);
+            misses += samples[k].on_env && !samples[k].on_object && a >= mid_lo && a <= mid_hi;
+          }
+          if (double(misses) > allowed) {
+            out.rejected_by = PlacementTest::kInclusion;
+            return out;
+          }
+        }
+      }
     }
   }
 
@@ -387,7 +412,6 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   // object's footprint along its long axis (up to inclusion_tolerance may miss: dropouts and
   // bumps of captured surfaces)
   auto env_in_object = [&] {
-    const double mid_lo = a_lo + 0.1 * (a_hi - a_lo), mid_hi = a_hi - 0.1 * (a_hi - a_lo);
     int64_t tested = 0, missed = 0;
     for (size_t k = n_object; k < samples.size(); ++k) {
       const RaySample& r = samples[k];
@@ -652,6 +676,7 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
   for (const Candidate& c : candidates) {
     const Outcome outcome = evaluate(object, env, c, options, up_W);
     ++result.evaluated;
+    result.rays += outcome.rays;
     if (!outcome.feasible) {
       ++result.rejected[size_t(outcome.rejected_by)];
       continue;

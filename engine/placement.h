@@ -152,6 +152,7 @@ struct PlacementResult {
   std::array<int64_t, kPlacementTests> rejected{};  ///< by the first test each candidate failed
   int64_t candidates = 0;                           ///< poses generated
   int64_t evaluated = 0;                            ///< poses tested (all of them with `all`)
+  int64_t rays = 0;                                 ///< inclusion, support and lift rays cast
   Eigen::Vector3d p_WK = Eigen::Vector3d::Zero();   ///< the surface point nearest the click
   int32_t click_cluster = -1;                       ///< the environment cluster there
   std::vector<int32_t> env_clusters;                ///< environment clusters tried
