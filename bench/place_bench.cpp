@@ -46,10 +46,11 @@ const Scene& scene() {
   return s;
 }
 
-void BM_Place(benchmark::State& state, bool all) {
+void BM_Place(benchmark::State& state, bool all, bool clearance) {
   const Scene& s = scene();
   PlacementOptions options;
   options.all = all;
+  options.clearance = clearance;
   PlacementResult r = place(*s.mug, *s.kitchen, kClick, options);  // warm the lazy caches
   for (auto _ : state) {
     r = place(*s.mug, *s.kitchen, kClick, options);
@@ -58,6 +59,7 @@ void BM_Place(benchmark::State& state, bool all) {
   state.counters["candidates"] = double(r.candidates);
   state.counters["tested"] = double(r.evaluated);
   state.counters["placements"] = double(r.placements.size());
+  state.counters["rays"] = double(r.rays);
   state.counters["rays"] = double(r.rays);
 }
 
@@ -102,6 +104,57 @@ void BM_InclusionRays(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * int64_t(rays.size()));
   state.counters["rays"] = double(rays.size());
+}
+
+// raw Embree on the very same inclusion rays: plinth's batching overhead is the difference
+void BM_RawEmbree16SameRays(benchmark::State& state) {
+  const std::vector<RayScene::Ray> rays = inclusion_rays();
+  std::vector<RTCRayHit16> batch((rays.size() + 15) / 16);
+  for (size_t k = 0; k < rays.size(); ++k) {
+    RTCRayHit16& p = batch[k / 16];
+    const size_t l = k % 16;
+    p.ray.org_x[l] = rays[k].origin.x();
+    p.ray.org_y[l] = rays[k].origin.y();
+    p.ray.org_z[l] = rays[k].origin.z();
+    p.ray.dir_x[l] = rays[k].dir.x();
+    p.ray.dir_y[l] = rays[k].dir.y();
+    p.ray.dir_z[l] = rays[k].dir.z();
+    p.ray.tnear[l] = 0.0f;
+    p.ray.mask[l] = ~0u;
+    p.ray.flags[l] = 0;
+    p.ray.time[l] = 0.0f;
+  }
+  alignas(64) int valid[16];
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  const RTCScene handle = scene().kitchen->rays().handle();
+  for (auto _ : state) {
+    for (size_t b = 0; b < batch.size(); ++b) {
+      for (int l = 0; l < 16; ++l) {
+        valid[l] = b * 16 + size_t(l) < rays.size() ? -1 : 0;
+        batch[b].ray.tfar[l] = rays[std::min(b * 16 + size_t(l), rays.size() - 1)].t_max;
+        batch[b].hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid, handle, &context, &batch[b]);
+    }
+    benchmark::DoNotOptimize(batch.data());
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(rays.size()));
+}
+
+// the same rays one at a time (rtcIntersect1)
+void BM_SingleRaysSameRays(benchmark::State& state) {
+  const std::vector<RayScene::Ray> rays = inclusion_rays();
+  const RayScene& kitchen = scene().kitchen->rays();
+  for (auto _ : state) {
+    int64_t hits = 0;
+    for (const RayScene::Ray& r : rays) {
+      hits += kitchen.intersect(r.origin.cast<double>(), r.dir.cast<double>(), r.t_max).face >= 0;
+    }
+    benchmark::DoNotOptimize(hits);
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(rays.size()));
 }
 
 // raw Embree: rtcIntersect16 packets of random 24 mm rays with origins over the scene's box
@@ -154,11 +207,22 @@ const bool registered = [] {
   if (!find("ycb_mug") || !find("tum_kitchen")) {
     return false;  // the shared datasets are absent
   }
-  benchmark::RegisterBenchmark("Place/ycb_mug_on_tum_kitchen/first_feasible", BM_Place, false)
-      ->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("Place/ycb_mug_on_tum_kitchen/all", BM_Place, true)
-      ->Unit(benchmark::kMillisecond);
+  for (const bool clearance : {true, false}) {
+    const std::string suffix = clearance ? "" : "_no_clearance";
+    benchmark::RegisterBenchmark(("Place/ycb_mug_on_tum_kitchen/first_feasible" + suffix).c_str(),
+                                 BM_Place, false, clearance)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("Place/ycb_mug_on_tum_kitchen/all" + suffix).c_str(), BM_Place,
+                                 true, clearance)
+        ->Unit(benchmark::kMillisecond);
+  }
   benchmark::RegisterBenchmark("Rays/inclusion_batches/tum_kitchen", BM_InclusionRays)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Rays/raw_rtcIntersect16_same_rays/tum_kitchen",
+                               BM_RawEmbree16SameRays)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Rays/single_rtcIntersect1_same_rays/tum_kitchen",
+                               BM_SingleRaysSameRays)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Rays/raw_rtcIntersect16/tum_kitchen", BM_RawEmbree16)
       ->Unit(benchmark::kMillisecond);

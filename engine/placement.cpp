@@ -85,11 +85,11 @@ PlaneFrame PlacementModel::plane(int32_t c) const {
 
 const std::vector<SurfaceSample>& PlacementModel::samples(int32_t c) const {
   std::call_once(sample_once_[size_t(c)], [&] {
-    // about 128 grid points over the cluster's area, and up to 128 boundary vertices
+    // about 96 grid points over the cluster's area, and up to 96 boundary vertices
     const Cluster& k = clusters_.clusters[size_t(c)];
-    const double spacing = std::max(std::sqrt(k.area / 128.0), 1e-5);
+    const double spacing = std::max(std::sqrt(k.area / 96.0), 1e-5);
     samples_[size_t(c)] =
-        cluster_samples(model_.mesh.V, model_.mesh.F, k.faces, plane(c), spacing, 128, 1e-6);
+        cluster_samples(model_.mesh.V, model_.mesh.F, k.faces, plane(c), spacing, 96, 1e-6);
   });
   return samples_[size_t(c)];
 }
@@ -364,15 +364,16 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   // cluster's rectangle, over the object's footprint; across the whole width when the
   // environment must lie within the object
   const bool env_side = rule.env_in_object || (rule.either && !object_included);
+  // (CV-CV needs it only where the object's samples overhang: else they are the support)
   const bool cv_cv = !rule.object_in_env && !rule.env_in_object && !rule.either;
-  if (env_side || cv_cv) {
+  if (env_side || (cv_cv && object_misses > 0)) {
     const double spacing = std::max(std::min(a_hi - a_lo, b_hi - b_lo) / 12.0, 5e-4);
     const double ga_lo = std::max(a_lo, -half_a), ga_hi = std::min(a_hi, half_a);
     const double gb_lo = env_side ? -half_b : std::max(b_lo, -half_b);
     const double gb_hi = env_side ? half_b : std::min(b_hi, half_b);
     if (ga_lo <= ga_hi && gb_lo <= gb_hi) {
-      const int na = std::clamp(int(std::ceil((ga_hi - ga_lo) / spacing)) + 1, 2, 24);
-      const int nb = std::clamp(int(std::ceil((gb_hi - gb_lo) / spacing)) + 1, 2, 48);
+      const int na = std::clamp(int(std::ceil((ga_hi - ga_lo) / spacing)) + 1, 2, 16);
+      const int nb = std::clamp(int(std::ceil((gb_hi - gb_lo) / spacing)) + 1, 2, 24);
       // nodes a hair inside the range ends, by columns from the outside in (0, nb-1, 1, ...)
       for (int jj = 0; jj < nb; ++jj) {
         const int j = jj % 2 == 0 ? jj / 2 : nb - 1 - jj / 2;
@@ -546,9 +547,11 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   p.yaw = c.yaw;
   p.margin = margin;
   p.click_distance = c.click_distance;
-  p.clearance = mesh_distance(object.collision(), X_WO_lifted,
-                              env.clearance_mesh(e.id, kind == PlacementKind::kRest),
-                              Eigen::Isometry3d::Identity());
+  p.clearance = options.clearance
+                    ? mesh_distance(object.collision(), X_WO_lifted,
+                                    env.clearance_mesh(e.id, kind == PlacementKind::kRest),
+                                    Eigen::Isometry3d::Identity())
+                    : std::numeric_limits<double>::quiet_NaN();
   return out;
 }
 

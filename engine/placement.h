@@ -118,6 +118,9 @@ struct PlacementOptions {
   /// Inclusion holds when at most this fraction of the contained side's samples land off the
   /// other cluster (captured surfaces have dropouts and bumps; 0 is the paper's strict test).
   double inclusion_tolerance = 0.1;
+  /// Measure each reported placement's clearance (an FCL distance query against the whole
+  /// environment, the costliest step of a first-feasible query); NaN when off.
+  bool clearance = true;
   /// A ray sample lands on a cluster when its first hit is one of the cluster's faces, or a face
   /// coplanar with it: within coplanar_slab of the common plane and coplanar_angle of its normal
   /// (a noisy captured table breaks into many small coplanar clusters that hold together).

@@ -51,8 +51,12 @@ RayScene::RayScene(const MatX3d& V, const MatX3i& F) {
   indices_ = indices;
 
   // one geometry in one scene, committed once
+  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
   rtcCommitGeometry(geometry);
   scene_ = rtcNewScene(device);
+  // the best tree Embree builds (spatial splits): scenes are built once and queried millions
+  // of times, and large triangles (floors, walls) beside small ones slow the default tree
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
   rtcAttachGeometry(scene_, geometry);
   rtcReleaseGeometry(geometry);
   rtcCommitScene(scene_);

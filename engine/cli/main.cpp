@@ -156,6 +156,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   place->add_flag("--full-support", place_options.full_support,
                   "Demand inclusion for convex-on-convex pairs too: no overhang");
+  place->add_flag("--no-clearance{false}", place_options.clearance,
+                  "Skip the clearance of each placement (its costliest step; null in the JSON)");
   place->add_flag("--all", place_options.all,
                   "Test every candidate and report every feasible placement (default: stop at "
                   "the first feasible one in rank order)");
