@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/placement.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -675,18 +678,36 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
                             std::tie(b.env_cluster, b.object_cluster, b.yaw_index);
                    });
 
-  // the tests, in rank order; the first feasible one ends the search unless all are wanted
-  for (const Candidate& c : candidates) {
-    const Outcome outcome = evaluate(object, env, c, options, up_W);
+  // the tests, in rank order: the first feasible one ends the search; with `all`, every
+  // candidate on the thread pool, the outcomes gathered in rank order (the same answer for any
+  // number of threads)
+  auto gather = [&](const Outcome& outcome) {
     ++result.evaluated;
     result.rays += outcome.rays;
-    if (!outcome.feasible) {
+    if (outcome.feasible) {
+      result.placements.push_back(outcome.placement);
+    } else {
       ++result.rejected[size_t(outcome.rejected_by)];
-      continue;
     }
-    result.placements.push_back(outcome.placement);
-    if (!options.all) {
-      break;
+  };
+  if (options.all) {
+    std::vector<Outcome> outcomes(candidates.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, candidates.size(), 16),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        for (size_t k = range.begin(); k != range.end(); ++k) {
+                          outcomes[k] = evaluate(object, env, candidates[k], options, up_W);
+                        }
+                      });
+    for (const Outcome& outcome : outcomes) {
+      gather(outcome);
+    }
+  } else {
+    for (const Candidate& c : candidates) {
+      const Outcome outcome = evaluate(object, env, c, options, up_W);
+      gather(outcome);
+      if (outcome.feasible) {
+        break;
+      }
     }
   }
 

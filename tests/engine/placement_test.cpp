@@ -2,6 +2,7 @@
 #include "engine/placement.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <numbers>
@@ -333,6 +334,27 @@ TEST(Placement, AnObjectWhollyInsideASolidIsRejectedAndOneInACavityIsNot) {
   const PlacementResult in_cavity = place(*cube, *shell, {0, 0, 0.05});
   ASSERT_EQ(in_cavity.placements.size(), 1u) << in_cavity.note;
   EXPECT_NEAR(lowest_z(*cube, in_cavity.placements[0]), 0.05, 1e-6);
+}
+
+TEST(Placement, AllCandidatesGiveTheSameAnswerOnOneOrTwoThreads) {
+  const auto mug = prepare("gen:mug:handle_low=0.02,handle_high=0.09");
+  const auto bar = prepare("gen:bar_on_posts:bar=0.01,post=0.01");
+  PlacementOptions options;
+  options.all = true;
+  auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    return place(*mug, *bar, {0.05, 0.0, 0.3}, options);
+  };
+  const PlacementResult one = run(1), two = run(2);
+  ASSERT_EQ(one.placements.size(), two.placements.size());
+  EXPECT_EQ(one.rejected, two.rejected);
+  EXPECT_EQ(one.rays, two.rays);
+  for (size_t k = 0; k < one.placements.size(); ++k) {
+    EXPECT_EQ(one.placements[k].object_cluster, two.placements[k].object_cluster);
+    EXPECT_EQ(one.placements[k].yaw, two.placements[k].yaw);
+    EXPECT_TRUE(one.placements[k].X_WO.isApprox(two.placements[k].X_WO, 0.0));
+    EXPECT_EQ(one.placements[k].clearance, two.placements[k].clearance);
+  }
 }
 
 // ---- real data (skipped where ../shared/datasets is absent) ----
