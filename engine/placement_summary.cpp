@@ -42,6 +42,7 @@ nlohmann::json placement_json(const PlacementModel& object, const PlacementModel
       {"rejected", rejected},
       {"candidates", r.candidates},
       {"evaluated", r.evaluated},
+      {"rays", r.rays},
       {"click", {{"surface_point", vec(r.p_WK)}, {"env_cluster", r.click_cluster}}},
       {"env_clusters", r.env_clusters},
       {"object_clusters", r.object_clusters},

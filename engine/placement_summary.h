@@ -10,7 +10,7 @@ namespace plinth {
 
 /// A placement query's answer as JSON (the `plinth place --json` format): placements (position
 /// and quaternion [x, y, z, w] of X_WO, clusters, kind, contact, margin, clearance,
-/// click_distance, at_click, yaw_deg), rejected counts per test, candidates, evaluated, the
+/// click_distance, at_click, yaw_deg), rejected counts per test, candidates, evaluated, rays, the
 /// click's surface point and cluster, the clusters tried, the CoG used, note and time_s.
 nlohmann::json placement_json(const PlacementModel& object, const PlacementModel& env,
                               const PlacementResult& result);

@@ -16,10 +16,11 @@ add_library(plinth_kernels STATIC
   plane_fit.cpp
   polygon_margin.cpp
   polygon_triangulation.cpp
+  rigid_drop.cpp
   ray_scene.cpp
   spatial_partition.cpp
   weld_vertices.cpp
 )
 target_include_directories(plinth_kernels PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree fcl TBB::tbb
+target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree fcl PkgConfig::BULLET TBB::tbb
                       plinth_warnings)

@@ -30,6 +30,7 @@ add_executable(plinth_tests
   kernels/planar_clusters_test.cpp
   kernels/plane_fit_test.cpp
   kernels/ray_scene_test.cpp
+  kernels/rigid_drop_test.cpp
   kernels/spatial_partition_test.cpp
   kernels/union_find_test.cpp
   kernels/polygon_margin_test.cpp
