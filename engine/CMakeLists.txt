@@ -6,6 +6,7 @@ add_library(plinth_engine STATIC
   file_bytes.cpp
   model.cpp
   model_summary.cpp
+  physics_referee.cpp
   placement.cpp
   placement_summary.cpp
   process_memory.cpp

@@ -487,10 +487,42 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     }
   }
 
-  // support: the samples on both clusters, and their convex hull
-  std::vector<Eigen::Vector2d> support;
+  // support: the samples on both clusters where the touching object meets the environment
+  // (within the support tolerance of the largest overlap, or twice the environment's roughness
+  // under the object: a scanned table's bumps), and their convex hull. A curved or faceted
+  // cluster touches along its lowest part only and rolls when its CoG is not over that; a
+  // cluster held off the support by other parts of the object does not touch at all
+  double sum = 0, sum2 = 0;
+  int64_t count = 0;
+  for (const RaySample& r : samples) {
+    if (r.on_env) {
+      sum += r.z_env;
+      sum2 += r.z_env * r.z_env;
+      ++count;
+    }
+  }
+  const double mean = count > 0 ? sum / double(count) : 0.0;
+  const double roughness =
+      count > 1 ? std::sqrt(std::max(0.0, sum2 / double(count) - mean * mean)) : 0.0;
+  const double tolerance = std::max(options.support_tolerance, 2.0 * roughness);
+  // (measured from the 90th percentile of the overlaps, so that a single spike of a scan does
+  // not stand for the whole contact)
+  std::vector<double> gaps;
   for (const RaySample& r : samples) {
     if (r.on_env && r.on_object) {
+      gaps.push_back(r.z_env - r.z_object);
+    }
+  }
+  double contact = lift;
+  if (!gaps.empty()) {
+    const size_t q = (gaps.size() * 9) / 10;
+    std::nth_element(gaps.begin(), gaps.begin() + ptrdiff_t(std::min(q, gaps.size() - 1)),
+                     gaps.end());
+    contact = gaps[std::min(q, gaps.size() - 1)];
+  }
+  std::vector<Eigen::Vector2d> support;
+  for (const RaySample& r : samples) {
+    if (r.on_env && r.on_object && r.z_env - r.z_object >= contact - tolerance) {
       support.push_back(r.p_E);
     }
   }

@@ -111,7 +111,11 @@ struct PlacementOptions {
   /// Coulomb friction: a support steeper than atan(friction) cannot hold the object.
   double friction = 0.8;
   /// Smallest stability margin (CoG line to support hull edge) of a resting placement, metres.
-  double min_margin = 0.0;
+  double min_margin = 0.001;
+  /// A sample supports the object where the touching object is within this distance of the
+  /// environment, metres, or within twice the support's roughness under the object when that is
+  /// more (the lowest points of a curved or faceted cluster touch; a scanned table's bumps).
+  double support_tolerance = 0.00025;
   /// Half the window of the inclusion and support rays about the common plane, metres: more than
   /// the clusters' slab thickness (5 mm) on both sides.
   double ray_window = 0.012;

@@ -7,6 +7,7 @@ add_executable(plinth_tests
   engine/cluster_cache_test.cpp
   engine/clusters_test.cpp
   engine/model_test.cpp
+  engine/physics_referee_test.cpp
   engine/placement_test.cpp
   engine/read_assimp_test.cpp
   engine/read_off_test.cpp
