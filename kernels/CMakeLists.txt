@@ -4,6 +4,7 @@ add_library(plinth_kernels STATIC
   cluster_bounds.cpp
   cluster_samples.cpp
   convex_hull_2d.cpp
+  convex_hull_3d.cpp
   face_adjacency.cpp
   face_components.cpp
   grid_triangulation.cpp

@@ -20,6 +20,7 @@ add_executable(plinth_tests
   kernels/cluster_bounds_test.cpp
   kernels/cluster_samples_test.cpp
   kernels/convex_hull_2d_test.cpp
+  kernels/convex_hull_3d_test.cpp
   kernels/face_adjacency_test.cpp
   kernels/face_components_test.cpp
   kernels/grid_triangulation_test.cpp
