@@ -13,6 +13,7 @@
 
 #include "engine/error.h"
 #include "kernels/convex_hull_2d.h"
+#include "kernels/convex_hull_3d.h"
 #include "kernels/face_adjacency.h"
 #include "kernels/face_components.h"
 #include "kernels/polygon_margin.h"
@@ -68,7 +69,46 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
     bounds_.extend(mesh.V.row(v).transpose());
   }
-  const size_t nc = clusters_.clusters.size();
+
+  // the convex hull's facets that can hold the object up (its CoG over them) and that no
+  // contact cluster already covers, as contact candidates numbered after the clusters
+  hull_ = convex_hull_3d(mesh.V);
+  const Eigen::Vector3d p_OG = model_.centroid();
+  const int32_t first = int32_t(clusters_.clusters.size());
+  for (const HullFacet& h : plinth::hull_facets(mesh.V, hull_)) {
+    Cluster k;
+    k.n_M = h.n;
+    k.p_MC = h.centroid;
+    k.area = h.area;
+    k.convexity = Convexity::kConvex;
+    k.u_M = k.n_M.unitOrthogonal();
+    k.w_M = k.n_M.cross(k.u_M);
+    std::vector<Eigen::Vector2d> corners;
+    for (const int32_t v : h.vertices) {
+      const Eigen::Vector3d d = mesh.V.row(v).transpose() - k.p_MC;
+      corners.emplace_back(d.dot(k.u_M), d.dot(k.w_M));
+    }
+    k.hull = convex_hull_2d(std::move(corners));
+    const Eigen::Vector3d g = p_OG - k.p_MC;
+    if (k.hull.size() < 3 ||
+        convex_polygon_margin(k.hull, Eigen::Vector2d(g.dot(k.u_M), g.dot(k.w_M))) <= 0) {
+      continue;
+    }
+    const bool covered =
+        std::any_of(clusters_.clusters.begin(), clusters_.clusters.end(), [&](const Cluster& c) {
+          return c.contact && c.n_M.dot(k.n_M) > std::cos(2.0 * std::numbers::pi / 180) &&
+                 std::abs((c.p_MC - k.p_MC).dot(k.n_M)) < 2.5e-3;
+        });
+    if (covered) {
+      continue;
+    }
+    k.rectangle = min_area_rectangle(k.hull);
+    k.id = first + int32_t(facets_.size());
+    facet_triangles_.push_back(h.triangles);
+    facets_.push_back(std::move(k));
+  }
+
+  const size_t nc = clusters_.clusters.size() + facets_.size();
   sample_once_ = std::make_unique<std::once_flag[]>(nc);
   samples_.resize(nc);
   clearance_.resize(nc);
@@ -81,18 +121,40 @@ Eigen::Vector3d PlacementModel::face_normal(int32_t f) const {
   return (b - a).cross(c - a).normalized();
 }
 
+double PlacementModel::largest_cluster_area() const {
+  double largest = 0;
+  for (const Cluster& k : clusters_.clusters) {
+    largest = std::max(largest, k.area);
+  }
+  return largest;
+}
+
+const Cluster& PlacementModel::contact(int32_t c) const {
+  const size_t n = clusters_.clusters.size();
+  return size_t(c) < n ? clusters_.clusters[size_t(c)] : facets_[size_t(c) - n];
+}
+
+bool PlacementModel::is_hull_facet(int32_t c) const {
+  return size_t(c) >= clusters_.clusters.size();
+}
+
 PlaneFrame PlacementModel::plane(int32_t c) const {
-  const Cluster& k = clusters_.clusters[size_t(c)];
+  const Cluster& k = contact(c);
   return PlaneFrame{k.p_MC, k.u_M, k.w_M, k.n_M};
 }
 
 const std::vector<SurfaceSample>& PlacementModel::samples(int32_t c) const {
   std::call_once(sample_once_[size_t(c)], [&] {
-    // about 96 grid points over the cluster's area, and up to 96 boundary vertices
-    const Cluster& k = clusters_.clusters[size_t(c)];
+    // about 96 grid points over the cluster's area, and up to 96 boundary vertices (of a hull
+    // facet: over its hull triangles, which span the gaps between the object's touching parts)
+    const Cluster& k = contact(c);
     const double spacing = std::max(std::sqrt(k.area / 96.0), 1e-5);
     samples_[size_t(c)] =
-        cluster_samples(model_.mesh.V, model_.mesh.F, k.faces, plane(c), spacing, 96, 1e-6);
+        is_hull_facet(c)
+            ? cluster_samples(model_.mesh.V, hull_,
+                              facet_triangles_[size_t(c) - clusters_.clusters.size()], plane(c),
+                              spacing, 96, 1e-6)
+            : cluster_samples(model_.mesh.V, model_.mesh.F, k.faces, plane(c), spacing, 96, 1e-6);
   });
   return samples_[size_t(c)];
 }
@@ -230,7 +292,7 @@ Eigen::Isometry3d candidate_pose(const Cluster& o, const Eigen::Vector3d& n_E, c
 Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const Candidate& c,
                  const PlacementOptions& options, const Eigen::Vector3d& up_W) {
   Outcome out;
-  const Cluster& o = object.clusters().clusters[size_t(c.object_cluster)];
+  const Cluster& o = object.contact(c.object_cluster);
   const Cluster& e = env.clusters().clusters[size_t(c.env_cluster)];
   const Eigen::Vector3d& n_E = e.n_M;
 
@@ -575,7 +637,9 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   out.feasible = true;
   Placement& p = out.placement;
   p.X_WO = X_WO_touch;
-  p.object_cluster = o.id;
+  p.object_cluster = object.is_hull_facet(o.id) ? -1 : o.id;
+  p.hull_facet =
+      object.is_hull_facet(o.id) ? o.id - int32_t(object.clusters().clusters.size()) : -1;
   p.env_cluster = e.id;
   p.kind = kind;
   p.at_click = c.at_click;
@@ -670,6 +734,11 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
         result.object_clusters.push_back(k.id);
       }
     }
+    for (const Cluster& k : object.hull_facets()) {
+      if (k.area >= options.min_facet_ratio * object.largest_cluster_area()) {
+        result.object_clusters.push_back(k.id);
+      }
+    }
   }
 
   // candidates: each pair, the object cluster's CoG on the projected click and on the ECoG,
@@ -686,7 +755,7 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
       for (const auto& [at_click, p_WT] : targets) {
         for (int k = 0; k < options.yaw_steps; ++k) {
           candidates.push_back({o, e, at_click, k, 2 * std::numbers::pi * k / options.yaw_steps,
-                                p_WT, (p_WT - p_WClick).norm(), object_clusters[size_t(o)].area});
+                                p_WT, (p_WT - p_WClick).norm(), object.contact(o).area});
         }
       }
     }

@@ -50,6 +50,19 @@ class PlacementModel {
   const RayScene& rays() const { return rays_; }
   const CollisionMesh& collision() const { return collision_; }
 
+  /// Contact candidate c: a cluster (c below the cluster count) or a hull facet (numbered on
+  /// after the clusters: c - clusters().clusters.size() indexes hull_facets()).
+  const Cluster& contact(int32_t c) const;
+  /// Whether contact candidate c is a hull facet.
+  bool is_hull_facet(int32_t c) const;
+  /// The convex hull's facets that can hold the model up (its CoG over them) and that no contact
+  /// cluster covers (same plane within 2 degrees and 2.5 mm): a mug on its side rests on its
+  /// body and handle, which no planar cluster holds. As clusters: CONVEX, the facet's plane,
+  /// centroid, area and polygon; no faces of the mesh.
+  const std::vector<Cluster>& hull_facets() const { return facets_; }
+  /// The largest cluster's area (contact candidates are measured against it).
+  double largest_cluster_area() const;
+
   /// Samples of cluster c in its plane frame (boundary vertices and an in-face grid), made on
   /// first use.
   const std::vector<SurfaceSample>& samples(int32_t c) const;
@@ -80,8 +93,11 @@ class PlacementModel {
   RayScene rays_;
   CollisionMesh collision_;
   Eigen::AlignedBox3d bounds_;
-  std::vector<uint8_t> face_closed_;     // #F: the face's component is closed
-  std::vector<int32_t> face_component_;  // #F
+  MatX3i hull_;                                        // the convex hull's triangles
+  std::vector<Cluster> facets_;                        // its usable facets
+  std::vector<std::vector<int32_t>> facet_triangles_;  // each facet's rows of hull_
+  std::vector<uint8_t> face_closed_;                   // #F: the face's component is closed
+  std::vector<int32_t> face_component_;                // #F
   int32_t components_ = 0;
   mutable std::unique_ptr<std::once_flag[]> sample_once_;
   mutable std::vector<std::vector<SurfaceSample>> samples_;
@@ -133,6 +149,8 @@ struct PlacementOptions {
   /// Points on the object (frame O) whose clusters are the only contact candidates; empty: every
   /// contact cluster (those above the minimum area).
   std::vector<Eigen::Vector3d> contact_points_O;
+  /// Hull facets smaller than this fraction of the largest cluster are not contact candidates.
+  double min_facet_ratio = 1e-3;
   /// A contact point must lie within this distance of the object's surface, metres.
   double contact_tolerance = 0.01;
 };
@@ -140,7 +158,8 @@ struct PlacementOptions {
 /// A feasible placement.
 struct Placement {
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< the object's frame in W, touching
-  int32_t object_cluster = -1;
+  int32_t object_cluster = -1;  ///< -1 when the object rests on a hull facet
+  int32_t hull_facet = -1;      ///< index into PlacementModel::hull_facets(), or -1
   int32_t env_cluster = -1;
   PlacementKind kind = PlacementKind::kRest;
   bool at_click = false;  ///< the object cluster's CoG on the projected click (else on the ECoG)

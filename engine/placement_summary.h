@@ -9,7 +9,8 @@
 namespace plinth {
 
 /// A placement query's answer as JSON (the `plinth place --json` format): placements (position
-/// and quaternion [x, y, z, w] of X_WO, clusters, kind, contact, margin, clearance,
+/// and quaternion [x, y, z, w] of X_WO, clusters, kind, contact ("cluster" or "hull_facet"),
+/// hull_facet, margin, clearance,
 /// click_distance, at_click, yaw_deg), rejected counts per test, candidates, evaluated, rays, the
 /// click's surface point and cluster, the clusters tried, the CoG used, note and time_s.
 nlohmann::json placement_json(const PlacementModel& object, const PlacementModel& env,

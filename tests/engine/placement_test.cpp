@@ -157,12 +157,22 @@ TEST(Placement, LShapeIsStableOnlyWithItsCoGOverItsFoot) {
   // the foot's end (the CoG is outside both), nor on the inner faces (CONCAVE on a CONVEX top
   // that does not fit inside them)
   std::set<std::array<long, 3>> normals;
+  int diagonal = 0;
   for (const Placement& p : r.placements) {
+    if (p.hull_facet >= 0) {
+      // beyond the paper: the hull facet from the foot's tip to the upright's top
+      const Eigen::Vector3d n = l->hull_facets()[size_t(p.hull_facet)].n_M;
+      EXPECT_GT(n.x(), 0.3);
+      EXPECT_GT(n.z(), 0.3);
+      ++diagonal;
+      continue;
+    }
     const Eigen::Vector3d n = l->clusters().clusters[size_t(p.object_cluster)].n_M;
     normals.insert({std::lround(n.x()), std::lround(n.y()), std::lround(n.z())});
   }
   const std::set<std::array<long, 3>> expected = {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
   EXPECT_EQ(normals, expected);
+  EXPECT_GT(diagonal, 0);
 }
 
 TEST(Placement, BoxOnATiltedPlaneIsStableWithItsCoGOverTheSupport) {
@@ -334,6 +344,47 @@ TEST(Placement, AnObjectWhollyInsideASolidIsRejectedAndOneInACavityIsNot) {
   const PlacementResult in_cavity = place(*cube, *shell, {0, 0, 0.05});
   ASSERT_EQ(in_cavity.placements.size(), 1u) << in_cavity.note;
   EXPECT_NEAR(lowest_z(*cube, in_cavity.placements[0]), 0.05, 1e-6);
+}
+
+// beyond the paper: a mug lies on its side on the hull facet through its body and its handle
+void expect_rests_on_body_and_handle(const PlacementModel& mug, const PlacementModel& table,
+                                     const Eigen::Vector3d& click, double handle_x) {
+  PlacementOptions options;
+  options.all = true;
+  options.clearance = false;
+  options.min_margin = 0;  // the YCB mug leans on its handle with its CoG 0.5 mm inside
+  const PlacementResult r = place(mug, table, click, options);
+  bool side = false;
+  for (const Placement& p : r.placements) {
+    if (p.hull_facet < 0) {
+      continue;
+    }
+    const Cluster& f = mug.hull_facets()[size_t(p.hull_facet)];
+    // the facet's corners: some on the handle, some on the body (its rim and base beside it)
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Eigen::Vector2d& c : f.hull) {
+      const double x = (f.p_MC + c.x() * f.u_M + c.y() * f.w_M).x();
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    if (std::abs(f.n_M.z()) < 0.3 && hi > handle_x && lo < handle_x - 0.015) {
+      side = true;
+      EXPECT_GE(p.margin, 0.0);
+      EXPECT_NEAR(lowest_z(mug, p), click.z(), 1e-6);
+    }
+  }
+  EXPECT_TRUE(side) << mug.model().source << ": " << mug.hull_facets().size() << " facets";
+}
+
+TEST(PlacementRealData, TheYcbMugOnItsSideRestsOnAHullFacetThroughBodyAndHandle) {
+  // (the generated mug's handle is too small to lean on: its CoG rolls it back onto the body)
+  const auto root = shared_datasets();
+  if (!root) {
+    GTEST_SKIP() << "shared datasets not found";
+  }
+  const auto table = prepare("gen:table");
+  expect_rests_on_body_and_handle(*prepare((*root / "ycb/025_mug.ply").string()), *table,
+                                  {0.0, 0.0, 0.75}, 0.04);
 }
 
 TEST(Placement, AllCandidatesGiveTheSameAnswerOnOneOrTwoThreads) {
