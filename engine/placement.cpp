@@ -70,48 +70,57 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
     bounds_.extend(mesh.V.row(v).transpose());
   }
 
-  // the convex hull's facets that can hold the object up (its CoG over them) and that no
-  // contact cluster already covers, as contact candidates numbered after the clusters
-  hull_ = convex_hull_3d(mesh.V);
-  const Eigen::Vector3d p_OG = model_.centroid();
-  const int32_t first = int32_t(clusters_.clusters.size());
-  for (const HullFacet& h : plinth::hull_facets(mesh.V, hull_)) {
-    Cluster k;
-    k.n_M = h.n;
-    k.p_MC = h.centroid;
-    k.area = h.area;
-    k.convexity = Convexity::kConvex;
-    k.u_M = k.n_M.unitOrthogonal();
-    k.w_M = k.n_M.cross(k.u_M);
-    std::vector<Eigen::Vector2d> corners;
-    for (const int32_t v : h.vertices) {
-      const Eigen::Vector3d d = mesh.V.row(v).transpose() - k.p_MC;
-      corners.emplace_back(d.dot(k.u_M), d.dot(k.w_M));
-    }
-    k.hull = convex_hull_2d(std::move(corners));
-    const Eigen::Vector3d g = p_OG - k.p_MC;
-    if (k.hull.size() < 3 ||
-        convex_polygon_margin(k.hull, Eigen::Vector2d(g.dot(k.u_M), g.dot(k.w_M))) <= 0) {
-      continue;
-    }
-    const bool covered =
-        std::any_of(clusters_.clusters.begin(), clusters_.clusters.end(), [&](const Cluster& c) {
-          return c.contact && c.n_M.dot(k.n_M) > std::cos(2.0 * std::numbers::pi / 180) &&
-                 std::abs((c.p_MC - k.p_MC).dot(k.n_M)) < 2.5e-3;
-        });
-    if (covered) {
-      continue;
-    }
-    k.rectangle = min_area_rectangle(k.hull);
-    k.id = first + int32_t(facets_.size());
-    facet_triangles_.push_back(h.triangles);
-    facets_.push_back(std::move(k));
-  }
-
-  const size_t nc = clusters_.clusters.size() + facets_.size();
+  const size_t nc = clusters_.clusters.size();
   sample_once_ = std::make_unique<std::once_flag[]>(nc);
   samples_.resize(nc);
   clearance_.resize(nc);
+}
+
+const std::vector<Cluster>& PlacementModel::hull_facets() const {
+  std::call_once(facets_once_, [&] {
+    const Mesh& mesh = model_.mesh;
+    // the convex hull's facets that can hold the object up (its CoG over them) and that no
+    // contact cluster already covers, as contact candidates numbered after the clusters
+    hull_ = convex_hull_3d(mesh.V);
+    const Eigen::Vector3d p_OG = model_.centroid();
+    const int32_t first = int32_t(clusters_.clusters.size());
+    for (const HullFacet& h : plinth::hull_facets(mesh.V, hull_)) {
+      Cluster k;
+      k.n_M = h.n;
+      k.p_MC = h.centroid;
+      k.area = h.area;
+      k.convexity = Convexity::kConvex;
+      k.u_M = k.n_M.unitOrthogonal();
+      k.w_M = k.n_M.cross(k.u_M);
+      std::vector<Eigen::Vector2d> corners;
+      for (const int32_t v : h.vertices) {
+        const Eigen::Vector3d d = mesh.V.row(v).transpose() - k.p_MC;
+        corners.emplace_back(d.dot(k.u_M), d.dot(k.w_M));
+      }
+      k.hull = convex_hull_2d(std::move(corners));
+      const Eigen::Vector3d g = p_OG - k.p_MC;
+      if (k.hull.size() < 3 ||
+          convex_polygon_margin(k.hull, Eigen::Vector2d(g.dot(k.u_M), g.dot(k.w_M))) <= 0) {
+        continue;
+      }
+      const bool covered =
+          std::any_of(clusters_.clusters.begin(), clusters_.clusters.end(), [&](const Cluster& c) {
+            return c.contact && c.n_M.dot(k.n_M) > std::cos(2.0 * std::numbers::pi / 180) &&
+                   std::abs((c.p_MC - k.p_MC).dot(k.n_M)) < 2.5e-3;
+          });
+      if (covered) {
+        continue;
+      }
+      k.rectangle = min_area_rectangle(k.hull);
+      k.id = first + int32_t(facets_.size());
+      facet_triangles_.push_back(h.triangles);
+      facets_.push_back(std::move(k));
+    }
+
+    facet_sample_once_ = std::make_unique<std::once_flag[]>(facets_.size());
+    facet_samples_.resize(facets_.size());
+  });
+  return facets_;
 }
 
 Eigen::Vector3d PlacementModel::face_normal(int32_t f) const {
@@ -131,7 +140,7 @@ double PlacementModel::largest_cluster_area() const {
 
 const Cluster& PlacementModel::contact(int32_t c) const {
   const size_t n = clusters_.clusters.size();
-  return size_t(c) < n ? clusters_.clusters[size_t(c)] : facets_[size_t(c) - n];
+  return size_t(c) < n ? clusters_.clusters[size_t(c)] : hull_facets()[size_t(c) - n];
 }
 
 bool PlacementModel::is_hull_facet(int32_t c) const {
@@ -144,19 +153,24 @@ PlaneFrame PlacementModel::plane(int32_t c) const {
 }
 
 const std::vector<SurfaceSample>& PlacementModel::samples(int32_t c) const {
-  std::call_once(sample_once_[size_t(c)], [&] {
-    // about 96 grid points over the cluster's area, and up to 96 boundary vertices (of a hull
-    // facet: over its hull triangles, which span the gaps between the object's touching parts)
-    const Cluster& k = contact(c);
-    const double spacing = std::max(std::sqrt(k.area / 96.0), 1e-5);
-    samples_[size_t(c)] =
-        is_hull_facet(c)
-            ? cluster_samples(model_.mesh.V, hull_,
-                              facet_triangles_[size_t(c) - clusters_.clusters.size()], plane(c),
-                              spacing, 96, 1e-6)
-            : cluster_samples(model_.mesh.V, model_.mesh.F, k.faces, plane(c), spacing, 96, 1e-6);
+  // about 96 grid points over the cluster's area, and up to 96 boundary vertices (of a hull
+  // facet: over its hull triangles, which span the gaps between the object's touching parts)
+  const size_t n = clusters_.clusters.size();
+  const Cluster& k = contact(c);
+  const double spacing = std::max(std::sqrt(k.area / 96.0), 1e-5);
+  if (size_t(c) < n) {
+    std::call_once(sample_once_[size_t(c)], [&] {
+      samples_[size_t(c)] =
+          cluster_samples(model_.mesh.V, model_.mesh.F, k.faces, plane(c), spacing, 96, 1e-6);
+    });
+    return samples_[size_t(c)];
+  }
+  const size_t f = size_t(c) - n;
+  std::call_once(facet_sample_once_[f], [&] {
+    facet_samples_[f] =
+        cluster_samples(model_.mesh.V, hull_, facet_triangles_[f], plane(c), spacing, 96, 1e-6);
   });
-  return samples_[size_t(c)];
+  return facet_samples_[f];
 }
 
 bool PlacementModel::inside_solid(const Eigen::Vector3d& p) const {

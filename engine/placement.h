@@ -59,7 +59,8 @@ class PlacementModel {
   /// cluster covers (same plane within 2 degrees and 2.5 mm): a mug on its side rests on its
   /// body and handle, which no planar cluster holds. As clusters: CONVEX, the facet's plane,
   /// centroid, area and polygon; no faces of the mesh.
-  const std::vector<Cluster>& hull_facets() const { return facets_; }
+  /// Made on first use (objects need them, environments never do).
+  const std::vector<Cluster>& hull_facets() const;
   /// The largest cluster's area (contact candidates are measured against it).
   double largest_cluster_area() const;
 
@@ -93,11 +94,14 @@ class PlacementModel {
   RayScene rays_;
   CollisionMesh collision_;
   Eigen::AlignedBox3d bounds_;
-  MatX3i hull_;                                        // the convex hull's triangles
-  std::vector<Cluster> facets_;                        // its usable facets
-  std::vector<std::vector<int32_t>> facet_triangles_;  // each facet's rows of hull_
-  std::vector<uint8_t> face_closed_;                   // #F: the face's component is closed
-  std::vector<int32_t> face_component_;                // #F
+  mutable std::once_flag facets_once_;
+  mutable MatX3i hull_;                                        // the convex hull's triangles
+  mutable std::vector<Cluster> facets_;                        // its usable facets
+  mutable std::vector<std::vector<int32_t>> facet_triangles_;  // rows of hull_ per facet
+  mutable std::unique_ptr<std::once_flag[]> facet_sample_once_;
+  mutable std::vector<std::vector<SurfaceSample>> facet_samples_;
+  std::vector<uint8_t> face_closed_;     // #F: the face's component is closed
+  std::vector<int32_t> face_component_;  // #F
   int32_t components_ = 0;
   mutable std::unique_ptr<std::once_flag[]> sample_once_;
   mutable std::vector<std::vector<SurfaceSample>> samples_;

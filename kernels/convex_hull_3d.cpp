@@ -96,12 +96,38 @@ MatX3i convex_hull_3d(const MatX3d& P) {
   add_face(i0, i2, i3);
   add_face(i1, i2, i3);
 
-  // insert the other points: remove the faces a point sees, close the hole from its horizon
+  // insert the other points in a fixed pseudo-random order (no worst case from sorted input):
+  // remove the faces a point sees, close the hole from its horizon; drop dead faces from the
+  // list whenever they outnumber the live ones
+  std::vector<int32_t> order;
+  order.reserve(size_t(n));
+  for (int32_t i = 0; i < n; ++i) {
+    if (i != i0 && i != i1 && i != i2 && i != i3) {
+      order.push_back(i);
+    }
+  }
+  uint64_t state = 0x9E3779B97F4A7C15ull;
+  for (size_t k = order.size(); k > 1; --k) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    std::swap(order[k - 1], order[size_t((state >> 33) % k)]);
+  }
   std::vector<int32_t> visible;
   std::vector<std::pair<int32_t, int32_t>> horizon;
-  for (int32_t i = 0; i < n; ++i) {
-    if (i == i0 || i == i1 || i == i2 || i == i3) {
-      continue;
+  size_t alive = faces.size();
+  for (const int32_t i : order) {
+    if (faces.size() > 2 * alive + 64) {
+      std::vector<Face> live;
+      live.reserve(alive);
+      edge_face.clear();
+      for (const Face& f : faces) {
+        if (f.alive) {
+          for (int k = 0; k < 3; ++k) {
+            edge_face[edge_key(f.v[k], f.v[(k + 1) % 3])] = int32_t(live.size());
+          }
+          live.push_back(f);
+        }
+      }
+      faces.swap(live);
     }
     const Eigen::Vector3d q = p(i);
     visible.clear();
@@ -116,6 +142,7 @@ MatX3i convex_hull_3d(const MatX3d& P) {
     for (const int32_t f : visible) {
       faces[size_t(f)].alive = false;
     }
+    alive -= visible.size();
     horizon.clear();
     for (const int32_t f : visible) {
       const Face& face = faces[size_t(f)];
@@ -139,6 +166,7 @@ MatX3i convex_hull_3d(const MatX3d& P) {
       f.d = f.n.dot(p(a));
       const int32_t id = int32_t(faces.size());
       faces.push_back(f);
+      ++alive;
       for (int k = 0; k < 3; ++k) {
         edge_face[edge_key(f.v[k], f.v[(k + 1) % 3])] = id;
       }
