@@ -435,6 +435,14 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     b_hi = std::max(b_hi, q.dot(B));
   }
 
+  // an environment sample at (a, b) along the rectangle's axes
+  auto add_env_sample = [&](double a, double b) {
+    RaySample r;
+    r.p_E = rect.center + a * A + b * B;
+    r.from_object = false;
+    samples.push_back(r);
+  };
+
   // the middle of the object's footprint along the environment's long axis
   const double mid_lo = a_lo + 0.1 * (a_hi - a_lo), mid_hi = a_hi - 0.1 * (a_hi - a_lo);
 
@@ -457,12 +465,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       for (int jj = 0; jj < nb; ++jj) {
         const int j = jj % 2 == 0 ? jj / 2 : nb - 1 - jj / 2;
         for (int i = 0; i < na; ++i) {
-          const double a = ga_lo + (i + 0.5) / na * (ga_hi - ga_lo);
-          const double b = gb_lo + (j + 0.5) / nb * (gb_hi - gb_lo);
-          RaySample r;
-          r.p_E = rect.center + a * A + b * B;
-          r.from_object = false;
-          samples.push_back(r);
+          add_env_sample(ga_lo + (i + 0.5) / na * (ga_hi - ga_lo),
+                         gb_lo + (j + 0.5) / nb * (gb_hi - gb_lo));
         }
       }
       if (!env_side) {
@@ -546,12 +550,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       const size_t first = samples.size();
       for (int i = 0; i < na; ++i) {
         for (int j = 0; j < nb; ++j) {
-          const double a = fa_lo + (i + 0.5) / na * (fa_hi - fa_lo);
-          const double b = fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo);
-          RaySample r;
-          r.p_E = rect.center + a * A + b * B;
-          r.from_object = false;
-          samples.push_back(r);
+          add_env_sample(fa_lo + (i + 0.5) / na * (fa_hi - fa_lo),
+                         fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo));
         }
       }
       cast(first, samples.size());

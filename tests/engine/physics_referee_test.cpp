@@ -6,14 +6,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "tests/engine/test_placement.h"
+
 namespace plinth {
 namespace {
 
-std::unique_ptr<PlacementModel> prepare(const std::string& source) {
-  Model m = load_model(source);
-  ClusteredModel c = cluster_model(m.mesh);
-  return std::make_unique<PlacementModel>(std::move(m), std::move(c));
-}
+using test::prepare;
 
 TEST(PhysicsReferee, ConvexPiecesAreTheConnectedComponents) {
   EXPECT_EQ(convex_pieces(load_model("gen:cube").mesh).size(), 1u);

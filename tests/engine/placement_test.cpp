@@ -12,16 +12,13 @@
 #include "datasets/generated/box_union.h"
 #include "engine/datasets_path.h"
 #include "engine/error.h"
+#include "tests/engine/test_placement.h"
 #include "tests/test_files.h"
 
 namespace plinth {
 namespace {
 
-std::unique_ptr<PlacementModel> prepare(const std::string& source) {
-  Model m = load_model(source);
-  ClusteredModel c = cluster_model(m.mesh);
-  return std::make_unique<PlacementModel>(std::move(m), std::move(c));
-}
+using test::prepare;
 
 // the environment cluster hit straight down from above p
 int32_t cluster_below(const PlacementModel& env, const Eigen::Vector3d& p) {

@@ -28,7 +28,7 @@ TEST(SceneExport, PlyHoldsTheEnvironmentAndEveryPosedCopy) {
   // read back by plinth's own PLY reader: the three pieces, apart, at the poses
   const Model back = load_model(path, LoadOptions{.parts = PartMode::kKeep});
   EXPECT_EQ(back.stats.triangles, table.stats.triangles + 2 * cube.stats.triangles);
-  EXPECT_EQ(back.stats.components, 1 + 2);  // the table, two cubes
+  EXPECT_EQ(back.stats.components, 1 + 2);           // the table, two cubes
   EXPECT_NEAR(back.stats.bbox_max.z(), 0.85, 1e-6);  // the cubes' tops
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
 }
