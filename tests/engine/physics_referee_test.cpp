@@ -14,9 +14,19 @@ namespace {
 using test::prepare;
 
 TEST(PhysicsReferee, ConvexPiecesAreTheConnectedComponents) {
-  EXPECT_EQ(convex_pieces(load_model("gen:cube").mesh).size(), 1u);
-  const std::vector<MatX3d> two = convex_pieces(load_model("gen:table").mesh);
-  EXPECT_EQ(two.size(), 1u);  // a table is one welded solid
+  EXPECT_EQ(convex_pieces(load_model("gen:table").mesh).size(), 1u);  // one welded solid
+  // two cubes apart: two pieces of their own 8 corners each
+  const Mesh cube = load_model("gen:cube").mesh;
+  Mesh two;
+  two.V.resize(2 * cube.V.rows(), 3);
+  two.V << cube.V, (cube.V.rowwise() + Eigen::RowVector3d(1, 0, 0));
+  two.F.resize(2 * cube.F.rows(), 3);
+  two.F << cube.F, (cube.F.array() + int32_t(cube.V.rows())).matrix();
+  const std::vector<MatX3d> pieces = convex_pieces(two);
+  ASSERT_EQ(pieces.size(), 2u);
+  EXPECT_EQ(pieces[0].rows(), 8);
+  EXPECT_NEAR(pieces[0].col(0).maxCoeff(), 0.05, 1e-12);
+  EXPECT_NEAR(pieces[1].col(0).minCoeff(), 0.95, 1e-12);
 }
 
 // drop every placement plinth reports at the click; returns (stayed, reported)
