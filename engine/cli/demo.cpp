@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/cli/demo.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,7 @@
 #include "engine/error.h"
 #include "engine/model.h"
 #include "engine/model_summary.h"
+#include "engine/placement.h"
 
 namespace plinth {
 namespace {
@@ -45,6 +48,43 @@ bool print_row(const DemoItem& item, std::ostream& out) {
   }
 }
 
+// one placement query and its best answer
+bool print_placement(const std::string& label, const std::string& object, const std::string& env,
+                     const Eigen::Vector3d& click, std::ostream& out) {
+  char line[400];
+  try {
+    auto prepare = [](const std::string& source) {
+      Model m = load_model(source);
+      ClusteredModel c = cluster_model(m.mesh);
+      return std::make_unique<PlacementModel>(std::move(m), std::move(c));
+    };
+    const auto o = prepare(object);
+    const auto e = prepare(env);
+    PlacementOptions options;
+    options.all = true;
+    const PlacementResult r = place(*o, *e, click, options);
+    std::snprintf(line, sizeof line, "%-28s %5lld %5zu %8.2f  ", label.c_str(),
+                  static_cast<long long>(r.candidates), r.placements.size(), r.time_s * 1e3);
+    out << line;
+    if (r.placements.empty()) {
+      out << "none: " << r.note << "\n";
+    } else {
+      const Placement& p = r.placements[0];
+      const Eigen::Vector3d t = p.X_WO.translation();
+      const auto hangs =
+          std::count_if(r.placements.begin(), r.placements.end(),
+                        [](const Placement& q) { return q.kind == PlacementKind::kHang; });
+      std::snprintf(line, sizeof line, "%s at [%.3f, %.3f, %.3f], margin %.1f mm; %ld of them hang\n",
+                    placement_kind_name(p.kind), t.x(), t.y(), t.z(), p.margin * 1e3, long(hangs));
+      out << line;
+    }
+    return true;
+  } catch (const InputError& e) {
+    out << object << " on " << env << ": error: " << e.what() << "\n";
+    return false;
+  }
+}
+
 }  // namespace
 
 int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream& out) {
@@ -54,7 +94,7 @@ int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream&
                 "clust ms", "repairs");
 
   // every generated model, as tests know them
-  out << "plinth demo: load, repair, measure and cluster models\n\n"
+  out << "plinth demo: load, repair, measure and cluster models, and place objects\n\n"
       << "generated models (datasets/generated)\n"
       << header;
   bool ok = true;
@@ -88,7 +128,19 @@ int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream&
       ok = print_row(item, out) && ok;
     }
   }
+  // placements on the paper's analytic cases
+  out << "\nplacements (plinth place --all; the best one)\n"
+      << "object on environment        cands found  time ms  best\n";
+  ok = print_placement("cube on table", "gen:cube", "gen:table", {0.1, 0.05, 0.75}, out) && ok;
+  ok = print_placement("L-shape on table", "gen:l_shape", "gen:table", {0.0, 0.0, 0.75}, out) && ok;
+  ok = print_placement("box on a narrow ledge", "gen:box:x=0.2,y=0.1,z=0.08", "gen:wall_ledge",
+                       {0.0, -0.025, 0.3}, out) &&
+       ok;
+  ok = print_placement("mug on a 1 cm bar", "gen:mug:handle_low=0.02,handle_high=0.09",
+                       "gen:bar_on_posts:bar=0.01,post=0.01", {0.05, 0.0, 0.3}, out) &&
+       ok;
   out << "\nmore: plinth info MODEL [--json], plinth cluster MODEL [--json F] [--render PNG],\n"
+      << "      plinth place --object O --env E --click X,Y,Z [--json F] [--export F.glb],\n"
       << "      plinth models, plinth --help\n";
   return ok ? 0 : 1;
 }
