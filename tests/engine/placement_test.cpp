@@ -36,6 +36,12 @@ double lowest_z(const PlacementModel& object, const Placement& p) {
   return z;
 }
 
+// the cluster or hull facet a placement rests on
+const Cluster& contact_of(const PlacementModel& object, const Placement& p) {
+  return p.hull_facet >= 0 ? object.hull_facets()[size_t(p.hull_facet)]
+                           : object.clusters().clusters[size_t(p.object_cluster)];
+}
+
 // the object's CoG in W at a placement
 Eigen::Vector3d cog_W(const PlacementModel& object, const Placement& p) {
   return p.X_WO * object.model().centroid();
@@ -164,7 +170,7 @@ TEST(Placement, LShapeIsStableOnlyWithItsCoGOverItsFoot) {
       ++diagonal;
       continue;
     }
-    const Eigen::Vector3d n = l->clusters().clusters[size_t(p.object_cluster)].n_M;
+    const Eigen::Vector3d n = contact_of(*l, p).n_M;
     normals.insert({std::lround(n.x()), std::lround(n.y()), std::lround(n.z())});
   }
   const std::set<std::array<long, 3>> expected = {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
@@ -208,7 +214,7 @@ TEST(Placement, FourLeggedFigureStandsOnItsTableLegCluster) {
   ASSERT_FALSE(r.placements.empty());
   bool on_legs = false;
   for (const Placement& p : r.placements) {
-    const Cluster& k = dog->clusters().clusters[size_t(p.object_cluster)];
+    const Cluster& k = contact_of(*dog, p);
     if (k.table_leg && k.parts == 4) {
       on_legs = true;
       EXPECT_NEAR(lowest_z(*dog, p), 0.75, 1e-6);
@@ -247,7 +253,7 @@ TEST(Placement, MugHangsByItsHandleOnABar) {
   for (const Placement& p : hangs) {
     EXPECT_LT(cog_W(*mug, p).z(), 0.3);  // the CoG below the bar's top
     // by the handle's inner surface, facing into its opening (centred at x = 0.04, z = 0.055)
-    const Cluster& k = mug->clusters().clusters[size_t(p.object_cluster)];
+    const Cluster& k = contact_of(*mug, p);
     EXPECT_GT(k.p_MC.x(), 0.04);
     EXPECT_GT((Eigen::Vector3d(0.04, 0, 0.055) - k.p_MC).dot(k.n_M), 0.0);
     EXPECT_NE(k.convexity, Convexity::kConvex);
@@ -257,7 +263,7 @@ TEST(Placement, MugHangsByItsHandleOnABar) {
   }
   EXPECT_TRUE(upright);  // one hangs nearly upright, by the top of the opening
   // the handle's inner cluster given by a point alone: still hangs
-  const Cluster& inner = mug->clusters().clusters[size_t(hangs[0].object_cluster)];
+  const Cluster& inner = contact_of(*mug, hangs[0]);
   options.contact_points_O = {inner.p_MC};
   const PlacementResult given = place(*mug, *bar, click, options);
   ASSERT_EQ(given.object_clusters.size(), 1u);
@@ -424,7 +430,7 @@ TEST(PlacementRealData, TheYcbMugHangsByItsHandleOnAThinBar) {
   const Eigen::Vector3d opening(0.033, 0.015, 0.041);
   const Cluster* upright = nullptr;
   for (const Placement& p : r.placements) {
-    const Cluster& k = mug->clusters().clusters[size_t(p.object_cluster)];
+    const Cluster& k = contact_of(*mug, p);
     if (p.kind == PlacementKind::kHang && k.p_MC.x() > 0.02 && k.n_M.z() < -0.9) {
       EXPECT_GT((opening - k.p_MC).dot(k.n_M), 0.0);
       EXPECT_NE(k.convexity, Convexity::kConvex);
@@ -456,7 +462,7 @@ TEST(PlacementRealData, ACanOnTheCapturedTableAtAFreeSpotAndNotWhereTheMugIs) {
   ASSERT_EQ(free_spot.placements.size(), 1u) << free_spot.note;
   const Placement& p = free_spot.placements[0];
   EXPECT_TRUE(p.at_click);
-  EXPECT_GT(std::abs(can->clusters().clusters[size_t(p.object_cluster)].n_M.z()), 0.99);
+  EXPECT_GT(std::abs(contact_of(*can, p).n_M.z()), 0.99);
   EXPECT_GT(p.margin, 0.02);
   // just in front of the captured mug, on the table: the can's base collides with the mug
   options.contact_points_O = {Eigen::Vector3d(-0.0093, 0.0842, 0.0)};
