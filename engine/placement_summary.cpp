@@ -73,14 +73,16 @@ std::string placement_text(const PlacementModel& object, const PlacementModel& e
   }
   out << "placements   " << r.placements.size() << ", best first\n";
   out << "  kind  object env   yaw   position (m)                    margin    clearance  "
-         "click\n";
+         "click   (object: cluster, or hN: hull facet N)\n";
   for (size_t k = 0; k < std::min<size_t>(10, r.placements.size()); ++k) {
     const Placement& p = r.placements[k];
     const Eigen::Vector3d t = p.X_WO.translation();
     char line[200];
+    const std::string contact =
+        p.hull_facet >= 0 ? "h" + std::to_string(p.hull_facet) : std::to_string(p.object_cluster);
     std::snprintf(line, sizeof line,
-                  "  %-5s %6d %5d %5.0f  [%8.4f, %8.4f, %8.4f]  %8.4f  %9.4f  %6.4f%s\n",
-                  placement_kind_name(p.kind), p.object_cluster, p.env_cluster,
+                  "  %-5s %6s %5d %5.0f  [%8.4f, %8.4f, %8.4f]  %8.4f  %9.4f  %6.4f%s\n",
+                  placement_kind_name(p.kind), contact.c_str(), p.env_cluster,
                   p.yaw * 180.0 / std::numbers::pi, t.x(), t.y(), t.z(), p.margin, p.clearance,
                   p.click_distance, p.at_click ? "" : " (ECoG)");
     out << line;

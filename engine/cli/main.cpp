@@ -3,6 +3,7 @@
 // (a file or an argument), 1 an internal failure.
 #include <CLI/CLI.hpp>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include "engine/file_bytes.h"
 #include "engine/model.h"
 #include "engine/model_summary.h"
+#include "engine/physics_referee.h"
 #include "engine/placement.h"
 #include "engine/placement_summary.h"
 #include "engine/process_memory.h"
@@ -158,6 +160,11 @@ int main(int argc, char** argv) {
                   "Demand inclusion for convex-on-convex pairs too: no overhang");
   place->add_flag("--no-clearance{false}", place_options.clearance,
                   "Skip the clearance of each placement (its costliest step; null in the JSON)");
+  bool validate = false;
+  place->add_flag("--validate", validate,
+                  "Drop each reported placement in Bullet for 2 s and say whether it stays "
+                  "(within 10 mm and 10 degrees); both models as one convex hull per connected "
+                  "part, which is exact for convex supports only");
   place->add_flag("--all", place_options.all,
                   "Test every candidate and report every feasible placement (default: stop at "
                   "the first feasible one in rank order)");
@@ -270,9 +277,32 @@ int main(int argc, char** argv) {
       const auto env = prepare(env_path, load);
       const plinth::PlacementResult result = plinth::place(
           *object, *env, Eigen::Vector3d(click[0], click[1], click[2]), place_options);
+      nlohmann::json j = plinth::placement_json(*object, *env, result);
+      std::string verdicts;
+      if (validate) {
+        // the physics referee on every reported placement
+        const std::vector<plinth::MatX3d> object_pieces =
+            plinth::convex_pieces(object->model().mesh);
+        const std::vector<plinth::MatX3d> env_pieces = plinth::convex_pieces(env->model().mesh);
+        plinth::RefereeOptions referee;
+        referee.drop.gravity_W = 9.81 * place_options.gravity_W.normalized();
+        int stayed = 0;
+        for (size_t k = 0; k < result.placements.size(); ++k) {
+          const plinth::RefereeVerdict v = plinth::referee(
+              object_pieces, object->model().centroid(), env_pieces, result.placements[k], referee);
+          stayed += v.stays ? 1 : 0;
+          j["placements"][k]["physics"] = {
+              {"stays", v.stays}, {"moved", v.moved}, {"turned_deg", v.turned * 180 / M_PI}};
+        }
+        const double precision =
+            result.placements.empty() ? 1.0 : double(stayed) / double(result.placements.size());
+        j["physics_precision"] = precision;
+        verdicts = "physics      " + std::to_string(stayed) + " of " +
+                   std::to_string(result.placements.size()) +
+                   " placements stay in Bullet (2 s, 10 mm, 10 degrees)\n";
+      }
       if (!place_json.empty()) {
-        plinth::write_file_atomically(place_json,
-                                      plinth::placement_json(*object, *env, result).dump(2) + "\n");
+        plinth::write_file_atomically(place_json, j.dump(2) + "\n");
       }
       if (!export_path.empty()) {
         std::vector<Eigen::Isometry3d> poses;
@@ -284,7 +314,7 @@ int main(int argc, char** argv) {
         }
         plinth::export_scene(export_path, env->model().mesh, object->model().mesh, poses);
       }
-      std::cout << plinth::placement_text(*object, *env, result);
+      std::cout << plinth::placement_text(*object, *env, result) << verdicts;
       return 0;
     }
     if (models->parsed()) {

@@ -235,6 +235,24 @@ TEST(Cli, PlaceBadInputExitsTwoAndSaysWhy) {
   EXPECT_THAT(r.out, HasSubstr("placements   none: no candidate passed"));
 }
 
+TEST(Cli, PlaceValidateDropsEachPlacementInBullet) {
+  const std::string json = (test::temp_dir() / "validate.json").string();
+  const CliRun r = plinth(
+      "place --object gen:l_shape --env gen:box:x=1,y=1,z=0.05 "
+      "--click 0.1,0,0.05 --all --validate --no-clearance --json " +
+      json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("placements stay in Bullet"));
+  std::ifstream f(json);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  ASSERT_FALSE(j["placements"].empty());
+  for (const nlohmann::json& p : j["placements"]) {
+    EXPECT_TRUE(p["physics"]["stays"].get<bool>());
+    EXPECT_LT(p["physics"]["moved"].get<double>(), 0.01);
+  }
+  EXPECT_EQ(j["physics_precision"], 1.0);
+}
+
 TEST(Cli, ModelsListsEveryGenerator) {
   const CliRun r = plinth("models");
   ASSERT_EQ(r.code, 0);
