@@ -38,6 +38,10 @@ RefereeVerdict referee(const std::vector<MatX3d>& object_pieces, const Eigen::Ve
                        const RefereeOptions& options) {
   const DropResult drop = rigid_drop(object_pieces, p_OG, env_pieces, placement.X_WO, options.drop);
   RefereeVerdict v;
+  if (drop.initial_penetration > options.max_initial_penetration) {
+    v.judged = false;
+    return v;
+  }
   v.moved = drop.moved;
   v.turned = drop.turned;
   v.stays = drop.moved < options.max_moved && drop.turned < options.max_turned;

@@ -12,6 +12,9 @@ namespace plinth {
 
 /// What the referee decided for one placement.
 struct RefereeVerdict {
+  /// false when the referee cannot judge: the object starts inside or deep in one of the
+  /// environment's hulls (a concave part, such as a room's walls, whose hull is not the part)
+  bool judged = true;
   bool stays = false;
   double moved = 0;   ///< metres
   double turned = 0;  ///< radians
@@ -22,6 +25,8 @@ struct RefereeOptions {
   DropOptions drop;
   double max_moved = 0.010;                           ///< metres
   double max_turned = 10.0 * 3.14159265358979 / 180;  ///< radians
+  /// Not judged when the object starts deeper than this in an environment piece, metres.
+  double max_initial_penetration = 0.002;
 };
 
 /// The convex pieces the referee simulates a model with: one convex hull per connected
@@ -30,7 +35,12 @@ struct RefereeOptions {
 /// approximated (convex decomposition is the next step).
 std::vector<MatX3d> convex_pieces(const Mesh& mesh);
 
-/// Drop `placement` of `object` on `env` and judge it (gravity from options.drop, in W).
+/// Whether p lies inside the convex hull of the points (strictly, by more than 1 mm).
+bool inside_hull(const MatX3d& points, const Eigen::Vector3d& p);
+
+/// Drop `placement` of `object` on `env` and judge it (gravity from options.drop, in W); not
+/// judged when the object's centre of mass starts inside an environment piece's hull, or the
+/// object starts overlapping a piece by more than max_initial_penetration (concave parts).
 RefereeVerdict referee(const std::vector<MatX3d>& object_pieces, const Eigen::Vector3d& p_OG,
                        const std::vector<MatX3d>& env_pieces, const Placement& placement,
                        const RefereeOptions& options = {});

@@ -3,6 +3,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -89,6 +90,16 @@ DropResult rigid_drop(const std::vector<MatX3d>& object_pieces, const Eigen::Vec
   object.setActivationState(DISABLE_DEACTIVATION);
   world.addRigidBody(&object);
 
+  // how deep the object starts in the environment's pieces
+  world.performDiscreteCollisionDetection();
+  double penetration = 0;
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      penetration = std::max(penetration, -double(manifold->getContactPoint(c).getDistance()));
+    }
+  }
+
   // fixed steps
   const int steps = int(std::lround(options.seconds / options.time_step));
   for (int k = 0; k < steps; ++k) {
@@ -98,6 +109,7 @@ DropResult rigid_drop(const std::vector<MatX3d>& object_pieces, const Eigen::Vec
   // where it went
   const Eigen::Isometry3d X_WG_end = from_bullet(object.getWorldTransform());
   DropResult r;
+  r.initial_penetration = penetration;
   r.X_WO = X_WG_end;
   r.X_WO.translation() = X_WG_end.translation() - X_WG_end.linear() * p_OG;
   r.moved = (X_WG_end.translation() - X_WG.translation()).norm();

@@ -25,6 +25,10 @@ struct DropResult {
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< the object's frame at the end
   double moved = 0;   ///< distance its centre of mass travelled, metres
   double turned = 0;  ///< angle it turned through, radians
+  /// The deepest overlap between the object and the environment's pieces at the start, metres:
+  /// more than a hair means a piece is not the part it stands for (a hull over a concave part)
+  /// and the drop says nothing.
+  double initial_penetration = 0;
 };
 
 /// Let an object go at X_WO and simulate it for options.seconds. object_pieces: convex pieces

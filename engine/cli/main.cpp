@@ -286,20 +286,32 @@ int main(int argc, char** argv) {
         const std::vector<plinth::MatX3d> env_pieces = plinth::convex_pieces(env->model().mesh);
         plinth::RefereeOptions referee;
         referee.drop.gravity_W = 9.81 * place_options.gravity_W.normalized();
-        int stayed = 0;
+        int stayed = 0, judged = 0;
         for (size_t k = 0; k < result.placements.size(); ++k) {
           const plinth::RefereeVerdict v = plinth::referee(
               object_pieces, object->model().centroid(), env_pieces, result.placements[k], referee);
-          stayed += v.stays ? 1 : 0;
-          j["placements"][k]["physics"] = {
-              {"stays", v.stays}, {"moved", v.moved}, {"turned_deg", v.turned * 180 / M_PI}};
+          judged += v.judged ? 1 : 0;
+          stayed += v.judged && v.stays ? 1 : 0;
+          j["placements"][k]["physics"] =
+              v.judged
+                  ? nlohmann::json{{"judged", true},
+                                   {"stays", v.stays},
+                                   {"moved", v.moved},
+                                   {"turned_deg", v.turned * 180 / M_PI}}
+                  : nlohmann::json{{"judged", false},
+                                   {"why",
+                                    "the object starts inside or overlapping the hull of a concave "
+                                    "part of the environment"}};
         }
-        const double precision =
-            result.placements.empty() ? 1.0 : double(stayed) / double(result.placements.size());
-        j["physics_precision"] = precision;
-        verdicts = "physics      " + std::to_string(stayed) + " of " +
-                   std::to_string(result.placements.size()) +
-                   " placements stay in Bullet (2 s, 10 mm, 10 degrees)\n";
+        j["physics_precision"] =
+            judged > 0 ? nlohmann::json(double(stayed) / double(judged)) : nlohmann::json();
+        const int unjudged = int(result.placements.size()) - judged;
+        verdicts = "physics      " + std::to_string(stayed) + " of " + std::to_string(judged) +
+                   " judged placements stay in Bullet (2 s, 10 mm, 10 degrees)" +
+                   (unjudged > 0 ? "; " + std::to_string(unjudged) +
+                                       " not judged (overlapping a concave part's hull)"
+                                 : std::string()) +
+                   "\n";
       }
       if (!place_json.empty()) {
         plinth::write_file_atomically(place_json, j.dump(2) + "\n");

@@ -242,11 +242,12 @@ TEST(Cli, PlaceValidateDropsEachPlacementInBullet) {
       "--click 0.1,0,0.05 --all --validate --no-clearance --json " +
       json);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("placements stay in Bullet"));
+  EXPECT_THAT(r.out, HasSubstr("judged placements stay in Bullet"));
   std::ifstream f(json);
   const nlohmann::json j = nlohmann::json::parse(f);
   ASSERT_FALSE(j["placements"].empty());
   for (const nlohmann::json& p : j["placements"]) {
+    EXPECT_TRUE(p["physics"]["judged"].get<bool>());
     EXPECT_TRUE(p["physics"]["stays"].get<bool>());
     EXPECT_LT(p["physics"]["moved"].get<double>(), 0.01);
   }
