@@ -226,6 +226,14 @@ const CollisionMesh& PlacementModel::clearance_mesh(int32_t c, bool above_only, 
   return *slot;
 }
 
+std::unique_ptr<PlacementModel> load_placement_model(const std::string& source,
+                                                     const LoadOptions& options,
+                                                     const std::filesystem::path& cache_dir) {
+  Model model = load_model(source, options);
+  ClusteredModel clusters = cluster_model(model.mesh, {}, cache_dir);
+  return std::make_unique<PlacementModel>(std::move(model), std::move(clusters));
+}
+
 // ---- the search ----
 
 namespace {

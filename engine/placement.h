@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -108,6 +109,12 @@ class PlacementModel {
   mutable std::mutex clearance_mutex_;
   mutable std::vector<std::array<std::unique_ptr<CollisionMesh>, 2>> clearance_;
 };
+
+/// Load, repair and cluster a model (clusters cached in cache_dir when given) and prepare it for
+/// placement queries. Throws InputError naming the file for bad input.
+std::unique_ptr<PlacementModel> load_placement_model(const std::string& source,
+                                                     const LoadOptions& options = {},
+                                                     const std::filesystem::path& cache_dir = {});
 
 /// Options of a placement query (defaults: the paper's eight poses per cluster pair, and the
 /// original code's 1 mm lift for the collision test).

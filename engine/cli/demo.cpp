@@ -53,13 +53,8 @@ bool print_placement(const std::string& label, const std::string& object, const 
                      const Eigen::Vector3d& click, std::ostream& out) {
   char line[400];
   try {
-    auto prepare = [](const std::string& source) {
-      Model m = load_model(source);
-      ClusteredModel c = cluster_model(m.mesh);
-      return std::make_unique<PlacementModel>(std::move(m), std::move(c));
-    };
-    const auto o = prepare(object);
-    const auto e = prepare(env);
+    const auto o = load_placement_model(object);
+    const auto e = load_placement_model(env);
     PlacementOptions options;
     options.all = true;
     const PlacementResult r = place(*o, *e, click, options);
@@ -74,7 +69,8 @@ bool print_placement(const std::string& label, const std::string& object, const 
       const auto hangs =
           std::count_if(r.placements.begin(), r.placements.end(),
                         [](const Placement& q) { return q.kind == PlacementKind::kHang; });
-      std::snprintf(line, sizeof line, "%s at [%.3f, %.3f, %.3f], margin %.1f mm; %ld of them hang\n",
+      std::snprintf(line, sizeof line,
+                    "%s at [%.3f, %.3f, %.3f], margin %.1f mm; %ld of them hang\n",
                     placement_kind_name(p.kind), t.x(), t.y(), t.z(), p.margin * 1e3, long(hangs));
       out << line;
     }

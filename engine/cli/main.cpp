@@ -268,13 +268,8 @@ int main(int argc, char** argv) {
       plinth::LoadOptions o = load;
       o.scale = object_load.scale;
       o.longest_side = object_load.longest_side;
-      auto prepare = [&](const std::string& path, const plinth::LoadOptions& options) {
-        plinth::Model model = plinth::load_model(path, options);
-        plinth::ClusteredModel clusters = plinth::cluster_model(model.mesh, {}, cache_dir);
-        return std::make_unique<plinth::PlacementModel>(std::move(model), std::move(clusters));
-      };
-      const auto object = prepare(object_path, o);
-      const auto env = prepare(env_path, load);
+      const auto object = plinth::load_placement_model(object_path, o, cache_dir);
+      const auto env = plinth::load_placement_model(env_path, load, cache_dir);
       const plinth::PlacementResult result = plinth::place(
           *object, *env, Eigen::Vector3d(click[0], click[1], click[2]), place_options);
       nlohmann::json j = plinth::placement_json(*object, *env, result);

@@ -10,9 +10,7 @@
 namespace plinth::test {
 
 inline std::unique_ptr<PlacementModel> prepare(const std::string& source) {
-  Model m = load_model(source);
-  ClusteredModel c = cluster_model(m.mesh);
-  return std::make_unique<PlacementModel>(std::move(m), std::move(c));
+  return load_placement_model(source);
 }
 
 }  // namespace plinth::test
