@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -52,6 +54,13 @@ std::string read_file_bytes(const std::string& path) {
         path, "read " + std::to_string(in.gcount()) + " of " + std::to_string(size) + " bytes");
   }
   return bytes;
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
 }
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {

@@ -17,6 +17,9 @@ int64_t check_model_file(const std::string& path);
 /// empty, or larger than kMaxModelFileBytes.
 std::string read_file_bytes(const std::string& path);
 
+/// The file name's extension in lower case, with its dot ("" when there is none).
+std::string lower_extension(const std::string& path);
+
 /// Write `bytes` to `path` through a temporary beside it and a rename, so that a reader never
 /// sees a half-written file; an InputError naming `path` when it cannot be written.
 void write_file_atomically(const std::string& path, const std::string& bytes);

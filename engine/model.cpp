@@ -22,13 +22,6 @@ namespace {
 
 constexpr char kGeneratedPrefix[] = "gen:";
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
 Soup read_source(const std::string& source);
 
 // the model files of a folder (by extension, sorted by name), read as one soup of parts

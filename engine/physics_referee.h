@@ -12,7 +12,7 @@ namespace plinth {
 
 /// What the referee decided for one placement.
 struct RefereeVerdict {
-  /// false when the referee cannot judge: the object starts inside or deep in one of the
+  /// false when the referee cannot judge: the object starts overlapping one of the
   /// environment's hulls (a concave part, such as a room's walls, whose hull is not the part)
   bool judged = true;
   bool stays = false;
@@ -35,12 +35,10 @@ struct RefereeOptions {
 /// approximated (convex decomposition is the next step).
 std::vector<MatX3d> convex_pieces(const Mesh& mesh);
 
-/// Whether p lies inside the convex hull of the points (strictly, by more than 1 mm).
-bool inside_hull(const MatX3d& points, const Eigen::Vector3d& p);
-
 /// Drop `placement` of `object` on `env` and judge it (gravity from options.drop, in W); not
-/// judged when the object's centre of mass starts inside an environment piece's hull, or the
-/// object starts overlapping a piece by more than max_initial_penetration (concave parts).
+/// judged when the object starts overlapping an environment piece by more than
+/// max_initial_penetration (Bullet's contacts before the first step): that piece's hull is not
+/// the concave part it stands for.
 RefereeVerdict referee(const std::vector<MatX3d>& object_pieces, const Eigen::Vector3d& p_OG,
                        const std::vector<MatX3d>& env_pieces, const Placement& placement,
                        const RefereeOptions& options = {});

@@ -182,8 +182,6 @@ bool PlacementModel::inside_solid(const Eigen::Vector3d& p) const {
   static const std::array<Eigen::Vector3d, 3> directions = {
       Eigen::Vector3d(0.5773, 0.5774, 0.5775), Eigen::Vector3d(-0.6181, 0.3337, 0.7119),
       Eigen::Vector3d(0.2113, -0.8719, -0.4417)};
-  const MatX3d& V = model_.mesh.V;
-  const MatX3i& F = model_.mesh.F;
   std::vector<int32_t> faces;
   int votes = 0;
   for (const Eigen::Vector3d& d : directions) {
@@ -192,8 +190,7 @@ bool PlacementModel::inside_solid(const Eigen::Vector3d& p) const {
       if (!face_closed_[size_t(f)]) {
         continue;
       }
-      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-      votes += (b - a).cross(c - a).dot(d) > 0 ? 1 : 0;
+      votes += face_normal(f).dot(d) > 0 ? 1 : 0;
       break;
     }
   }

@@ -21,13 +21,6 @@ void put(std::string& out, const T& value) {
   out.append(reinterpret_cast<const char*>(&value), sizeof(T));
 }
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 // binary PLY: every mesh merged, the environment grey and the copies orange
 std::string ply_bytes(const Mesh& env, const Mesh& object,
                       const std::vector<Eigen::Isometry3d>& X_WO) {

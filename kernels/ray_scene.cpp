@@ -64,10 +64,16 @@ RayScene::RayScene(const MatX3d& V, const MatX3i& F) {
 
 RayScene::~RayScene() { rtcReleaseScene(scene_); }
 
-RayScene::Hit RayScene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
-                                  double t_max) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+namespace {
+
+// a ray's far end in single precision (beyond float's range: infinity)
+float far_limit(double t_max) {
+  return t_max > 3e38 ? std::numeric_limits<float>::infinity() : float(t_max);
+}
+
+// one ray for rtcIntersect1, no hit yet
+RTCRayHit ray_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, float t_near,
+                  float t_far) {
   RTCRayHit rh;
   rh.ray.org_x = float(origin.x());
   rh.ray.org_y = float(origin.y());
@@ -75,13 +81,23 @@ RayScene::Hit RayScene::intersect(const Eigen::Vector3d& origin, const Eigen::Ve
   rh.ray.dir_x = float(dir.x());
   rh.ray.dir_y = float(dir.y());
   rh.ray.dir_z = float(dir.z());
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = t_max > 3e38 ? std::numeric_limits<float>::infinity() : float(t_max);
+  rh.ray.tnear = t_near;
+  rh.ray.tfar = t_far;
   rh.ray.mask = ~0u;
   rh.ray.flags = 0;
   rh.ray.time = 0.0f;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
+}  // namespace
+
+RayScene::Hit RayScene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                  double t_max) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = ray_hit(origin, dir, 0.0f, far_limit(t_max));
   rtcIntersect1(scene_, &context, &rh);
 
   Hit hit;
@@ -144,23 +160,10 @@ void RayScene::all_hits(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   float t_near = 0.0f;
-  const float t_far = t_max > 3e38 ? std::numeric_limits<float>::infinity() : float(t_max);
+  const float t_far = far_limit(t_max);
   while (int(faces.size()) < max_hits) {
     // the next hit past the last one
-    RTCRayHit rh;
-    rh.ray.org_x = float(origin.x());
-    rh.ray.org_y = float(origin.y());
-    rh.ray.org_z = float(origin.z());
-    rh.ray.dir_x = float(dir.x());
-    rh.ray.dir_y = float(dir.y());
-    rh.ray.dir_z = float(dir.z());
-    rh.ray.tnear = t_near;
-    rh.ray.tfar = t_far;
-    rh.ray.mask = ~0u;
-    rh.ray.flags = 0;
-    rh.ray.time = 0.0f;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = ray_hit(origin, dir, t_near, t_far);
     rtcIntersect1(scene_, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
       break;
