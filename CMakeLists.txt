@@ -31,6 +31,12 @@ find_package(benchmark REQUIRED)
 # Bullet (the physics referee) through its pkg-config file
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+# HACD (libbullet-extras-dev) ships a library and headers under bullet/HACD, no pkg-config file
+find_path(HACD_INCLUDE_DIR HACD/hacdHACD.h PATH_SUFFIXES bullet REQUIRED)
+find_library(HACD_LIBRARY HACD REQUIRED)
+add_library(HACD::HACD UNKNOWN IMPORTED)
+set_target_properties(HACD::HACD PROPERTIES IMPORTED_LOCATION "${HACD_LIBRARY}"
+                      INTERFACE_INCLUDE_DIRECTORIES "${HACD_INCLUDE_DIR}")
 
 # SuiteSparse 5 ships no CMake config: find CXSparse and Mongoose by hand
 find_path(CXSPARSE_INCLUDE_DIR cs.h PATH_SUFFIXES suitesparse REQUIRED)

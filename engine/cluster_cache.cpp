@@ -1,17 +1,27 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/cluster_cache.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace plinth {
 namespace {
 
-constexpr char kMagic[8] = {'P', 'L', 'N', 'T', 'C', 'L', 'U', '1'};
+// one kind of per-face labelling on disk: its magic, version and file extension
+struct EntryKind {
+  char magic[8];
+  uint32_t version;
+  const char* extension;
+};
+constexpr EntryKind kClusterEntry = {
+    {'P', 'L', 'N', 'T', 'C', 'L', 'U', '1'}, kPlanarClustersVersion, "plc"};
+constexpr EntryKind kPieceEntry = {
+    {'P', 'L', 'N', 'T', 'C', 'V', 'X', '1'}, kConvexDecompositionVersion, "pld"};
 
 // 64-bit FNV-1a
 struct Fnv {
@@ -28,24 +38,44 @@ struct Fnv {
   }
 };
 
-// the entry's layout: magic, version, key, faces, clusters, ids, checksum of all before it
+// the hash of a mesh's positions and indices and a version
+Fnv mesh_hash(const Mesh& mesh, uint32_t version) {
+  Fnv f;
+  f.add(version);
+  const int64_t nv = mesh.V.rows(), nf = mesh.F.rows();
+  f.add(nv);
+  f.add(nf);
+  f.add(mesh.V.data(), size_t(nv) * 3 * sizeof(double));
+  f.add(mesh.F.data(), size_t(nf) * 3 * sizeof(int32_t));
+  return f;
+}
+
+// a per-face labelling: label of each face in [0, count)
+struct FaceLabels {
+  std::vector<int32_t> label;
+  int32_t count = 0;
+};
+
+// the entry's layout: magic, version, key, faces, labels, ids, checksum of all before it
 struct Header {
   char magic[8];
   uint32_t version;
-  uint32_t clusters;
+  uint32_t labels;
   uint64_t key;
   uint64_t faces;
 };
 
-std::filesystem::path entry_path(const std::filesystem::path& dir, uint64_t key) {
-  char name[32];
-  std::snprintf(name, sizeof name, "%016llx.plc", static_cast<unsigned long long>(key));
+std::filesystem::path entry_path(const std::filesystem::path& dir, const EntryKind& kind,
+                                 uint64_t key) {
+  char name[40];
+  std::snprintf(name, sizeof name, "%016llx.%s", static_cast<unsigned long long>(key),
+                kind.extension);
   return dir / name;
 }
 
 // read an entry; nullopt when absent; `corrupt` when present but unusable
-std::optional<PlanarClusters> read_entry(const std::filesystem::path& path, uint64_t key,
-                                         int64_t faces, bool& corrupt) {
+std::optional<FaceLabels> read_entry(const std::filesystem::path& path, const EntryKind& kind,
+                                     uint64_t key, int64_t faces, bool& corrupt) {
   corrupt = false;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -59,7 +89,7 @@ std::optional<PlanarClusters> read_entry(const std::filesystem::path& path, uint
   }
   Header h;
   std::memcpy(&h, bytes.data(), sizeof h);
-  if (std::memcmp(h.magic, kMagic, 8) != 0 || h.version != kPlanarClustersVersion || h.key != key ||
+  if (std::memcmp(h.magic, kind.magic, 8) != 0 || h.version != kind.version || h.key != key ||
       h.faces != uint64_t(faces)) {
     return std::nullopt;
   }
@@ -70,29 +100,30 @@ std::optional<PlanarClusters> read_entry(const std::filesystem::path& path, uint
   if (stored != sum.h) {
     return std::nullopt;
   }
-  PlanarClusters pc;
-  pc.num_clusters = int32_t(h.clusters);
-  pc.face_cluster.resize(size_t(faces));
-  std::memcpy(pc.face_cluster.data(), bytes.data() + sizeof h, size_t(faces) * 4);
-  for (int32_t id : pc.face_cluster) {
-    if (id < 0 || id >= pc.num_clusters) {
+  FaceLabels labels;
+  labels.count = int32_t(h.labels);
+  labels.label.resize(size_t(faces));
+  std::memcpy(labels.label.data(), bytes.data() + sizeof h, size_t(faces) * 4);
+  for (int32_t id : labels.label) {
+    if (id < 0 || id >= labels.count) {
       return std::nullopt;
     }
   }
   corrupt = false;
-  return pc;
+  return labels;
 }
 
 // write an entry through a temporary and a rename; false when the folder is not writable
-bool write_entry(const std::filesystem::path& path, uint64_t key, const PlanarClusters& pc) {
+bool write_entry(const std::filesystem::path& path, const EntryKind& kind, uint64_t key,
+                 const FaceLabels& labels) {
   Header h;
-  std::memcpy(h.magic, kMagic, 8);
-  h.version = kPlanarClustersVersion;
-  h.clusters = uint32_t(pc.num_clusters);
+  std::memcpy(h.magic, kind.magic, 8);
+  h.version = kind.version;
+  h.labels = uint32_t(labels.count);
   h.key = key;
-  h.faces = pc.face_cluster.size();
+  h.faces = labels.label.size();
   std::string bytes(reinterpret_cast<const char*>(&h), sizeof h);
-  bytes.append(reinterpret_cast<const char*>(pc.face_cluster.data()), pc.face_cluster.size() * 4);
+  bytes.append(reinterpret_cast<const char*>(labels.label.data()), labels.label.size() * 4);
   Fnv sum;
   sum.add(bytes.data(), bytes.size());
   bytes.append(reinterpret_cast<const char*>(&sum.h), 8);
@@ -117,6 +148,28 @@ bool write_entry(const std::filesystem::path& path, uint64_t key, const PlanarCl
   return true;
 }
 
+// the labelling under `key` from `dir` when intact there, else compute() stored there
+template <typename Compute>
+FaceLabels cached_labels(const EntryKind& kind, uint64_t key, int64_t faces,
+                         const std::filesystem::path& dir, CacheResult& result, Compute&& compute) {
+  result = CacheResult::kNone;
+  if (dir.empty()) {
+    return compute();
+  }
+  // an intact entry answers; a damaged one is replaced
+  const std::filesystem::path path = entry_path(dir, kind, key);
+  bool corrupt = false;
+  if (auto cached = read_entry(path, kind, key, faces, corrupt)) {
+    result = CacheResult::kHit;
+    return *cached;
+  }
+  FaceLabels labels = compute();
+  if (write_entry(path, kind, key, labels)) {
+    result = corrupt ? CacheResult::kReplaced : CacheResult::kStored;
+  }
+  return labels;
+}
+
 }  // namespace
 
 const char* cache_result_name(CacheResult r) {
@@ -134,13 +187,7 @@ const char* cache_result_name(CacheResult r) {
 }
 
 uint64_t planar_clusters_key(const Mesh& mesh, const PlanarClusterOptions& options) {
-  Fnv f;
-  f.add(kPlanarClustersVersion);
-  const int64_t nv = mesh.V.rows(), nf = mesh.F.rows();
-  f.add(nv);
-  f.add(nf);
-  f.add(mesh.V.data(), size_t(nv) * 3 * sizeof(double));
-  f.add(mesh.F.data(), size_t(nf) * 3 * sizeof(int32_t));
+  Fnv f = mesh_hash(mesh, kPlanarClustersVersion);
   f.add(options.thickness);
   f.add(options.max_angle);
   return f.h;
@@ -149,25 +196,38 @@ uint64_t planar_clusters_key(const Mesh& mesh, const PlanarClusterOptions& optio
 PlanarClusters cached_planar_clusters(const Mesh& mesh, const FaceAdjacency& adjacency,
                                       const PlanarClusterOptions& options,
                                       const std::filesystem::path& dir, CacheResult& result) {
-  result = CacheResult::kNone;
-  const auto compute = [&] { return planar_clusters(mesh.V, mesh.F, adjacency, options); };
-  if (dir.empty()) {
-    return compute();
-  }
-
-  // an intact entry answers; a damaged one is replaced
-  const uint64_t key = planar_clusters_key(mesh, options);
-  const std::filesystem::path path = entry_path(dir, key);
-  bool corrupt = false;
-  if (auto cached = read_entry(path, key, mesh.F.rows(), corrupt)) {
-    result = CacheResult::kHit;
-    return *cached;
-  }
-  PlanarClusters pc = compute();
-  if (write_entry(path, key, pc)) {
-    result = corrupt ? CacheResult::kReplaced : CacheResult::kStored;
-  }
+  FaceLabels labels = cached_labels(
+      kClusterEntry, planar_clusters_key(mesh, options), mesh.F.rows(), dir, result, [&] {
+        PlanarClusters pc = planar_clusters(mesh.V, mesh.F, adjacency, options);
+        return FaceLabels{std::move(pc.face_cluster), pc.num_clusters};
+      });
+  PlanarClusters pc;
+  pc.face_cluster = std::move(labels.label);
+  pc.num_clusters = labels.count;
   return pc;
+}
+
+uint64_t convex_decomposition_key(const Mesh& mesh, const ConvexDecompositionOptions& options) {
+  Fnv f = mesh_hash(mesh, kConvexDecompositionVersion);
+  f.add(options.concavity);
+  f.add(options.convex_tolerance);
+  f.add(options.max_faces);
+  return f.h;
+}
+
+ConvexDecomposition cached_convex_decomposition(const Mesh& mesh, const FaceComponents& components,
+                                                const ConvexDecompositionOptions& options,
+                                                const std::filesystem::path& dir,
+                                                CacheResult& result) {
+  FaceLabels labels = cached_labels(
+      kPieceEntry, convex_decomposition_key(mesh, options), mesh.F.rows(), dir, result, [&] {
+        ConvexDecomposition d = convex_decomposition(mesh.V, mesh.F, components, options);
+        return FaceLabels{std::move(d.face_piece), d.num_pieces};
+      });
+  ConvexDecomposition d;
+  d.face_piece = std::move(labels.label);
+  d.num_pieces = labels.count;
+  return d;
 }
 
 }  // namespace plinth

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The clustering kernel's output on disk, so a sweep clusters each model once.
+// The clustering kernel's and the convex decomposition's outputs on disk, so a sweep computes
+// each once per model.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "engine/mesh.h"
+#include "kernels/convex_decomposition.h"
 #include "kernels/face_adjacency.h"
 #include "kernels/planar_clusters.h"
 
@@ -16,6 +18,9 @@ namespace plinth {
 /// Bump when planar_clusters can give other clusters for the same input: entries of another
 /// version are stale and rebuilt.
 inline constexpr uint32_t kPlanarClustersVersion = 2;  // 2: parallel parts
+
+/// Bump when convex_decomposition can give other pieces for the same input.
+inline constexpr uint32_t kConvexDecompositionVersion = 1;
 
 /// What a cache lookup did.
 enum class CacheResult {
@@ -40,5 +45,16 @@ uint64_t planar_clusters_key(const Mesh& mesh, const PlanarClusterOptions& optio
 PlanarClusters cached_planar_clusters(const Mesh& mesh, const FaceAdjacency& adjacency,
                                       const PlanarClusterOptions& options,
                                       const std::filesystem::path& dir, CacheResult& result);
+
+/// The cache key of a mesh and the decomposition's options (as planar_clusters_key).
+uint64_t convex_decomposition_key(const Mesh& mesh, const ConvexDecompositionOptions& options);
+
+/// Convex pieces of `mesh` (components: face_components of its dual graph), from the cache folder
+/// `dir` like cached_planar_clusters (entries of their own kind, `<key>.pld`), else computed by
+/// convex_decomposition and stored. `dir` empty: no cache.
+ConvexDecomposition cached_convex_decomposition(const Mesh& mesh, const FaceComponents& components,
+                                                const ConvexDecompositionOptions& options,
+                                                const std::filesystem::path& dir,
+                                                CacheResult& result);
 
 }  // namespace plinth

@@ -3,9 +3,11 @@
 // stays within 10 mm and 10 degrees over 2 s.
 #pragma once
 
+#include <filesystem>
 #include <vector>
 
 #include "engine/placement.h"
+#include "kernels/convex_decomposition.h"
 #include "kernels/rigid_drop.h"
 
 namespace plinth {
@@ -13,7 +15,7 @@ namespace plinth {
 /// What the referee decided for one placement.
 struct RefereeVerdict {
   /// false when the referee cannot judge: the object starts overlapping one of the
-  /// environment's hulls (a concave part, such as a room's walls, whose hull is not the part)
+  /// environment's pieces (a piece's hull standing off the concave surface it covers)
   bool judged = true;
   bool stays = false;
   double moved = 0;   ///< metres
@@ -29,11 +31,12 @@ struct RefereeOptions {
   double max_initial_penetration = 0.002;
 };
 
-/// The convex pieces the referee simulates a model with: one convex hull per connected
-/// component (its vertex set). Exact for convex components; for a resting object, its hull
-/// touches a support where it does; a concave support (a shelf, a table with its legs) is only
-/// approximated (convex decomposition is the next step).
-std::vector<MatX3d> convex_pieces(const Mesh& mesh);
+/// The convex pieces the referee simulates a model with (point sets, their hulls used): each
+/// convex connected component whole, each concave one split by HACD to within
+/// options.concavity (kernels/convex_decomposition), cached in cache_dir when given (HACD takes
+/// seconds on a 16k-triangle scan).
+std::vector<MatX3d> convex_pieces(const Mesh& mesh, const ConvexDecompositionOptions& options = {},
+                                  const std::filesystem::path& cache_dir = {});
 
 /// Drop `placement` of `object` on `env` and judge it (gravity from options.drop, in W); not
 /// judged when the object starts overlapping an environment piece by more than

@@ -3,6 +3,7 @@
 add_library(plinth_kernels STATIC
   cluster_bounds.cpp
   cluster_samples.cpp
+  convex_decomposition.cpp
   convex_hull_2d.cpp
   convex_hull_3d.cpp
   face_adjacency.cpp
@@ -23,5 +24,5 @@ add_library(plinth_kernels STATIC
   weld_vertices.cpp
 )
 target_include_directories(plinth_kernels PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree fcl PkgConfig::BULLET TBB::tbb
+target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree fcl PkgConfig::BULLET HACD::HACD TBB::tbb
                       plinth_warnings)

@@ -19,6 +19,7 @@ add_executable(plinth_tests
   engine/shared_datasets_test.cpp
   kernels/cluster_bounds_test.cpp
   kernels/cluster_samples_test.cpp
+  kernels/convex_decomposition_test.cpp
   kernels/convex_hull_2d_test.cpp
   kernels/convex_hull_3d_test.cpp
   kernels/face_adjacency_test.cpp

@@ -277,8 +277,9 @@ int main(int argc, char** argv) {
       if (validate) {
         // the physics referee on every reported placement
         const std::vector<plinth::MatX3d> object_pieces =
-            plinth::convex_pieces(object->model().mesh);
-        const std::vector<plinth::MatX3d> env_pieces = plinth::convex_pieces(env->model().mesh);
+            plinth::convex_pieces(object->model().mesh, {}, cache_dir);
+        const std::vector<plinth::MatX3d> env_pieces =
+            plinth::convex_pieces(env->model().mesh, {}, cache_dir);
         plinth::RefereeOptions referee;
         referee.drop.gravity_W = 9.81 * place_options.gravity_W.normalized();
         int stayed = 0, judged = 0;
@@ -288,25 +289,25 @@ int main(int argc, char** argv) {
           judged += v.judged ? 1 : 0;
           stayed += v.judged && v.stays ? 1 : 0;
           j["placements"][k]["physics"] =
-              v.judged
-                  ? nlohmann::json{{"judged", true},
-                                   {"stays", v.stays},
-                                   {"moved", v.moved},
-                                   {"turned_deg", v.turned * 180 / M_PI}}
-                  : nlohmann::json{{"judged", false},
-                                   {"why",
-                                    "the object starts inside or overlapping the hull of a concave "
-                                    "part of the environment"}};
+              v.judged ? nlohmann::json{{"judged", true},
+                                        {"stays", v.stays},
+                                        {"moved", v.moved},
+                                        {"turned_deg", v.turned * 180 / M_PI}}
+                       : nlohmann::json{{"judged", false},
+                                        {"why",
+                                         "the object starts overlapping a convex piece of the "
+                                         "environment by more than 2 mm"}};
         }
         j["physics_precision"] =
             judged > 0 ? nlohmann::json(double(stayed) / double(judged)) : nlohmann::json();
         const int unjudged = int(result.placements.size()) - judged;
-        verdicts = "physics      " + std::to_string(stayed) + " of " + std::to_string(judged) +
-                   " judged placements stay in Bullet (2 s, 10 mm, 10 degrees)" +
-                   (unjudged > 0 ? "; " + std::to_string(unjudged) +
-                                       " not judged (overlapping a concave part's hull)"
-                                 : std::string()) +
-                   "\n";
+        verdicts =
+            "physics      " + std::to_string(stayed) + " of " + std::to_string(judged) +
+            " judged placements stay in Bullet (2 s, 10 mm, 10 degrees)" +
+            (unjudged > 0 ? "; " + std::to_string(unjudged) +
+                                " not judged (starting inside a convex piece of the environment)"
+                          : std::string()) +
+            "\n";
       }
       if (!place_json.empty()) {
         plinth::write_file_atomically(place_json, j.dump(2) + "\n");

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "tests/engine/test_placement.h"
 
@@ -13,20 +14,25 @@ namespace {
 
 using test::prepare;
 
-TEST(PhysicsReferee, ConvexPiecesAreTheConnectedComponents) {
-  EXPECT_EQ(convex_pieces(load_model("gen:table").mesh).size(), 1u);  // one welded solid
-  // two cubes apart: two pieces of their own 8 corners each
-  const Mesh cube = load_model("gen:cube").mesh;
-  Mesh two;
-  two.V.resize(2 * cube.V.rows(), 3);
-  two.V << cube.V, (cube.V.rowwise() + Eigen::RowVector3d(1, 0, 0));
-  two.F.resize(2 * cube.F.rows(), 3);
-  two.F << cube.F, (cube.F.array() + int32_t(cube.V.rows())).matrix();
-  const std::vector<MatX3d> pieces = convex_pieces(two);
-  ASSERT_EQ(pieces.size(), 2u);
-  EXPECT_EQ(pieces[0].rows(), 8);
-  EXPECT_NEAR(pieces[0].col(0).maxCoeff(), 0.05, 1e-12);
-  EXPECT_NEAR(pieces[1].col(0).minCoeff(), 0.95, 1e-12);
+TEST(PhysicsReferee, ConvexPiecesSplitConcavePartsAndAreCached) {
+  // the table's top and legs come apart; the pieces are the same from the cache
+  const Mesh table = load_model("gen:table").mesh;
+  const std::filesystem::path dir = ::testing::TempDir() + "/plinth_referee_pieces";
+  std::filesystem::remove_all(dir);
+  const std::vector<MatX3d> fresh = convex_pieces(table, {}, dir);
+  EXPECT_GE(fresh.size(), 5u);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+  const std::vector<MatX3d> cached = convex_pieces(table, {}, dir);
+  ASSERT_EQ(cached.size(), fresh.size());
+  for (size_t k = 0; k < fresh.size(); ++k) {
+    EXPECT_EQ(cached[k], fresh[k]);
+  }
+  // a finer concavity is another entry
+  ConvexDecompositionOptions fine;
+  fine.concavity = 0.001;
+  convex_pieces(table, fine, dir);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 2);
+  std::filesystem::remove_all(dir);
 }
 
 // drop every placement plinth reports at the click; returns (stayed, reported)
