@@ -18,6 +18,7 @@ add_library(plinth_engine STATIC
   repair.cpp
   scene_export.cpp
   text_scanner.cpp
+  validation.cpp
 )
 target_include_directories(plinth_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(plinth_engine PRIVATE

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/physics_referee.h"
 
+#include <Eigen/Geometry>
+
 #include "engine/cluster_cache.h"
 #include "kernels/face_adjacency.h"
 #include "kernels/face_components.h"
@@ -20,7 +22,26 @@ std::vector<MatX3d> convex_pieces(const Mesh& mesh, const ConvexDecompositionOpt
 RefereeVerdict referee(const std::vector<MatX3d>& object_pieces, const Eigen::Vector3d& p_OG,
                        const std::vector<MatX3d>& env_pieces, const Placement& placement,
                        const RefereeOptions& options) {
-  const DropResult drop = rigid_drop(object_pieces, p_OG, env_pieces, placement.X_WO, options.drop);
+  // the environment's pieces near the object: it cannot reach farther ones without moving
+  // more than max_moved
+  Eigen::AlignedBox3d box_W;
+  for (const MatX3d& piece : object_pieces) {
+    for (Eigen::Index k = 0; k < piece.rows(); ++k) {
+      box_W.extend(placement.X_WO * Eigen::Vector3d(piece.row(k).transpose()));
+    }
+  }
+  const double reach = options.max_moved + options.near_margin;
+  box_W.min().array() -= reach;
+  box_W.max().array() += reach;
+  std::vector<MatX3d> near;
+  for (const MatX3d& piece : env_pieces) {
+    Eigen::AlignedBox3d piece_box(piece.colwise().minCoeff().transpose(),
+                                  piece.colwise().maxCoeff().transpose());
+    if (piece.rows() > 0 && box_W.intersects(piece_box)) {
+      near.push_back(piece);
+    }
+  }
+  const DropResult drop = rigid_drop(object_pieces, p_OG, near, placement.X_WO, options.drop);
   RefereeVerdict v;
   if (drop.initial_penetration > options.max_initial_penetration) {
     v.judged = false;

@@ -29,6 +29,9 @@ struct RefereeOptions {
   double max_turned = 10.0 * 3.14159265358979 / 180;  ///< radians
   /// Not judged when the object starts deeper than this in an environment piece, metres.
   double max_initial_penetration = 0.002;
+  /// Only the environment's pieces within max_moved plus this of the object's starting box are
+  /// simulated (the object cannot touch the others without failing), metres.
+  double near_margin = 0.05;
 };
 
 /// The convex pieces the referee simulates a model with (point sets, their hulls used): each

@@ -17,6 +17,7 @@
 #include "kernels/face_adjacency.h"
 #include "kernels/face_components.h"
 #include "kernels/polygon_margin.h"
+#include "kernels/settle_support.h"
 
 namespace plinth {
 
@@ -288,6 +289,7 @@ struct Outcome {
 struct RaySample {
   Eigen::Vector2d p_E;      // in the environment cluster's plane coordinates (u, w about CoG)
   bool from_object;         // one of the object cluster's own samples
+  bool object_known;        // the object's surface there is known without a ray (a cluster's)
   bool hit_env = false;     // the downward ray met the environment within the window
   bool hit_object = false;  // the upward ray met the object (known for object samples)
   bool on_env = false;      // ... and its first hit is the environment cluster
@@ -339,6 +341,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const std::vector<SurfaceSample>& object_samples = object.samples(c.object_cluster);
   samples.reserve(object_samples.size() + 256);
   const PlaneFrame plane_O = object.plane(c.object_cluster);
+  const bool facet = object.is_hull_facet(c.object_cluster);
   for (const SurfaceSample& s : object_samples) {
     const Eigen::Vector3d p_W =
         X_WO * (plane_O.origin + s.uw.x() * plane_O.u + s.uw.y() * plane_O.w);
@@ -346,8 +349,11 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     RaySample r;
     r.p_E = Eigen::Vector2d(d.dot(e.u_M), d.dot(e.w_M));
     r.from_object = true;
-    r.hit_object = true;
-    r.on_object = true;
+    // a cluster's samples are on the object; a hull facet's span gaps between the parts of the
+    // object that touch its plane, so an upward ray finds where the object really is
+    r.object_known = !facet;
+    r.hit_object = r.object_known;
+    r.on_object = r.object_known;
     r.z_object = -s.offset;
     samples.push_back(r);
   }
@@ -373,7 +379,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     for (size_t k = begin; k < end; ++k) {
       const Eigen::Vector3d p_W = on_plane(samples[k].p_E);
       down.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
-      if (!samples[k].from_object) {
+      if (!samples[k].object_known) {
         upward.push_back({(X_OW * (p_W - h * n_E)).cast<float>(),
                           (X_OW.linear() * n_E).cast<float>(), float(2 * h)});
       }
@@ -394,14 +400,16 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
                    (std::abs(r.z_env) <= options.coplanar_slab &&
                     env.face_normal(dh.face).dot(n_E) >= cos_coplanar);
       }
-      if (!r.from_object) {
+      if (!r.object_known) {
         const RayScene::BatchHit& uh = up_hits[u++];
         if (uh.face >= 0) {
           r.hit_object = true;
           r.z_object = -h + double(uh.t);
-          r.on_object = object_face_cluster[size_t(uh.face)] == o.id ||
-                        (std::abs(r.z_object) <= options.coplanar_slab &&
-                         (X_WO.linear() * object.face_normal(uh.face)).dot(-n_E) >= cos_coplanar);
+          // on a hull facet wherever the object reaches its plane, at any slope (a corner)
+          r.on_object =
+              object_face_cluster[size_t(uh.face)] == o.id ||
+              (std::abs(r.z_object) <= options.coplanar_slab &&
+               (facet || (X_WO.linear() * object.face_normal(uh.face)).dot(-n_E) >= cos_coplanar));
         }
       }
     }
@@ -445,6 +453,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     RaySample r;
     r.p_E = rect.center + a * A + b * B;
     r.from_object = false;
+    r.object_known = false;
     samples.push_back(r);
   };
 
@@ -586,8 +595,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const double roughness =
       count > 1 ? std::sqrt(std::max(0.0, sum2 / double(count) - mean * mean)) : 0.0;
   const double tolerance = std::max(options.support_tolerance, 2.0 * roughness);
-  // (measured from the 90th percentile of the overlaps, so that a single spike of a scan does
-  // not stand for the whole contact)
+  // (measured from the 90th percentile of the overlaps, so that a single spike of a captured
+  // support does not stand for the whole contact)
   std::vector<double> gaps;
   for (const RaySample& r : samples) {
     if (r.on_env && r.on_object) {
@@ -601,32 +610,50 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
                      gaps.end());
     contact = gaps[std::min(q, gaps.size() - 1)];
   }
-  std::vector<Eigen::Vector2d> support;
-  for (const RaySample& r : samples) {
+  std::vector<size_t> touching;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const RaySample& r = samples[k];
     if (r.on_env && r.on_object && r.z_env - r.z_object >= contact - tolerance) {
-      support.push_back(r.p_E);
+      touching.push_back(k);
     }
   }
-  if (support.empty()) {
+  if (touching.empty()) {
     out.rejected_by = PlacementTest::kStability;
     return out;
   }
-  const std::vector<Eigen::Vector2d> hull = convex_hull_2d(std::move(support));
 
-  // stability: the gravity line through the CoG meets the common plane above it (hanging), or
-  // inside the support hull (Algorithm 1)
+  // where the gravity line through the CoG meets the common plane (behind it: hanging)
   const Eigen::Vector3d g_W = -up_W;
   const Eigen::Vector3d p_WG = X_WO * object.model().centroid();
   const double t = (c.p_WT - p_WG).dot(n_E) / g_W.dot(n_E);
   const Eigen::Vector3d p_WQ = p_WG + t * g_W;
   const Eigen::Vector3d d_Q = p_WQ - e.p_MC;
-  const double margin =
-      convex_polygon_margin(hull, Eigen::Vector2d(d_Q.dot(e.u_M), d_Q.dot(e.w_M)));
+  const Eigen::Vector2d q_E(d_Q.dot(e.u_M), d_Q.dot(e.w_M));
+
+  // the object rocks onto its own lowest touching points about the gravity line
+  // (kernels/settle_support): the percentile above forgives the environment's noise, this the
+  // fitted plane's tilt against the object's shape (a scanned base settles onto its rim, a
+  // curved patch onto its lowest strip)
+  std::vector<Eigen::Vector3d> depths;
+  depths.reserve(touching.size());
+  for (const size_t k : touching) {
+    depths.emplace_back(samples[k].p_E.x(), samples[k].p_E.y(), -samples[k].z_object);
+  }
+  const SettledSupport settled = settle_support(depths, q_E, tolerance, options.max_settle_tilt);
+  std::vector<Eigen::Vector2d> support;
+  for (const int32_t i : settled.points) {
+    support.push_back(depths[size_t(i)].head<2>());
+  }
+  const std::vector<Eigen::Vector2d> hull = convex_hull_2d(std::move(support));
+
+  // stability: the gravity line inside the support hull (Algorithm 1), the object settling by
+  // at most max_settle_tilt; or hanging
+  const double margin = convex_polygon_margin(hull, q_E);
   // a hang trusts the paper's rule (the object swings into balance) only when the object's
   // cluster can hook the support, not being CONVEX; a convex patch must hold like a rest does
   const PlacementKind kind = t < 0 ? PlacementKind::kHang : PlacementKind::kRest;
   const bool hooks = kind == PlacementKind::kHang && o.convexity != Convexity::kConvex;
-  if (!hooks && margin < options.min_margin - 1e-9) {
+  if (!hooks && (margin < options.min_margin - 1e-9 || settled.tilt > options.max_settle_tilt)) {
     out.rejected_by = PlacementTest::kStability;
     return out;
   }

@@ -139,6 +139,9 @@ struct PlacementOptions {
   double friction = 0.8;
   /// Smallest stability margin (CoG line to support hull edge) of a resting placement, metres.
   double min_margin = 0.001;
+  /// A resting object whose lowest touching points lie on a plane tilted more than this from its
+  /// cluster's fitted plane would turn that far as it settles: not a rest there, radians.
+  double max_settle_tilt = 3.0 * 3.14159265358979323846 / 180.0;
   /// A sample supports the object where the touching object is within this distance of the
   /// environment, metres, or within twice the support's roughness under the object when that is
   /// more (the lowest points of a curved or faceted cluster touch; a scanned table's bumps).

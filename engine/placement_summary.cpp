@@ -12,24 +12,28 @@ nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
+nlohmann::json placement_json(const Placement& p) {
+  const Eigen::Quaterniond q(p.X_WO.linear());
+  return {{"position", vec(p.X_WO.translation())},
+          {"quaternion", {q.x(), q.y(), q.z(), q.w()}},
+          {"object_cluster", p.object_cluster},
+          {"env_cluster", p.env_cluster},
+          {"kind", placement_kind_name(p.kind)},
+          {"contact", p.hull_facet >= 0 ? "hull_facet" : "cluster"},
+          {"hull_facet", p.hull_facet},
+          {"margin", p.margin},
+          {"clearance", p.clearance},
+          {"click_distance", p.click_distance},
+          {"at_click", p.at_click},
+          {"yaw_deg", p.yaw * 180.0 / std::numbers::pi}};
+}
+
 nlohmann::json placement_json(const PlacementModel& object, const PlacementModel& env,
                               const PlacementResult& r) {
   using nlohmann::json;
   json placements = json::array();
   for (const Placement& p : r.placements) {
-    const Eigen::Quaterniond q(p.X_WO.linear());
-    placements.push_back({{"position", vec(p.X_WO.translation())},
-                          {"quaternion", {q.x(), q.y(), q.z(), q.w()}},
-                          {"object_cluster", p.object_cluster},
-                          {"env_cluster", p.env_cluster},
-                          {"kind", placement_kind_name(p.kind)},
-                          {"contact", p.hull_facet >= 0 ? "hull_facet" : "cluster"},
-                          {"hull_facet", p.hull_facet},
-                          {"margin", p.margin},
-                          {"clearance", p.clearance},
-                          {"click_distance", p.click_distance},
-                          {"at_click", p.at_click},
-                          {"yaw_deg", p.yaw * 180.0 / std::numbers::pi}});
+    placements.push_back(placement_json(p));
   }
   json rejected = json::object();
   for (int t = 0; t < kPlacementTests; ++t) {

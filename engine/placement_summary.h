@@ -8,6 +8,10 @@
 
 namespace plinth {
 
+/// One placement as JSON: position and quaternion [x, y, z, w] of X_WO, clusters, kind,
+/// contact, hull_facet, margin, clearance, click_distance, at_click, yaw_deg.
+nlohmann::json placement_json(const Placement& placement);
+
 /// A placement query's answer as JSON (the `plinth place --json` format): placements (position
 /// and quaternion [x, y, z, w] of X_WO, clusters, kind, contact ("cluster" or "hull_facet"),
 /// hull_facet, margin, clearance,

@@ -20,6 +20,7 @@ add_library(plinth_kernels STATIC
   polygon_triangulation.cpp
   rigid_drop.cpp
   ray_scene.cpp
+  settle_support.cpp
   spatial_partition.cpp
   weld_vertices.cpp
 )

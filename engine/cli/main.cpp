@@ -24,6 +24,7 @@
 #include "engine/process_memory.h"
 #include "engine/render.h"
 #include "engine/scene_export.h"
+#include "engine/validation.h"
 
 namespace {
 
@@ -163,8 +164,8 @@ int main(int argc, char** argv) {
   bool validate = false;
   place->add_flag("--validate", validate,
                   "Drop each reported placement in Bullet for 2 s and say whether it stays "
-                  "(within 10 mm and 10 degrees); both models as one convex hull per connected "
-                  "part, which is exact for convex supports only");
+                  "(within 10 mm and 10 degrees); both models as convex pieces (HACD, cached "
+                  "with --cache)");
   place->add_flag("--all", place_options.all,
                   "Test every candidate and report every feasible placement (default: stop at "
                   "the first feasible one in rank order)");
@@ -203,6 +204,61 @@ int main(int argc, char** argv) {
   add_scale_options(place, object_load, "object-", "object ");
   add_scale_options(place, load, "env-", "environment ");
   add_load_options(place, load, false);
+
+  // plinth validate
+  std::vector<std::string> validate_objects, validate_envs;
+  std::string validate_json;
+  std::array<double, 3> validate_gravity = {0, 0, -1};
+  double max_slope_deg = 30;
+  int max_failures = 20;
+  plinth::ValidationOptions validation;
+  plinth::LoadOptions validate_object_load;
+  auto* validate_cmd = app.add_subcommand(
+      "validate",
+      "Check the planner by physics: place each object at clicks sampled on each environment's "
+      "upward surfaces, drop each answer in Bullet for 2 s (convex pieces by HACD, cached), "
+      "and report the share that stays within 10 mm and 10 degrees");
+  validate_cmd->add_option("--object", validate_objects, "Objects: model files or gen:NAME")
+      ->required();
+  validate_cmd->add_option("--env", validate_envs, "Environments: model files or gen:NAME")
+      ->required();
+  validate_cmd->add_option("--clicks", validation.clicks_per_env, "Clicks per environment")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  validate_cmd->add_option("--seed", validation.seed, "Seed of the click sampler")
+      ->capture_default_str();
+  validate_cmd
+      ->add_option("--max-slope", max_slope_deg, "Clicks land on faces at most this steep, degrees")
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
+  validate_cmd->add_flag("--every-placement", validation.every_placement,
+                         "Referee every feasible placement of each query (with --all), not only "
+                         "the best");
+  validate_cmd->add_flag("--all", validation.place.all,
+                         "Test every candidate of each query (see plinth place --all)");
+  validate_cmd->add_flag("--full-support", validation.place.full_support,
+                         "Demand inclusion for convex-on-convex pairs too: no overhang");
+  validate_cmd
+      ->add_option("--gravity", validate_gravity,
+                   "Direction of gravity X,Y,Z in the environments' frame")
+      ->delimiter(',')
+      ->capture_default_str();
+  validate_cmd
+      ->add_option("--concavity", validation.pieces.concavity,
+                   "Deepest a referee piece's hull may stand off its surface, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  validate_cmd->add_option("--json", validate_json, "Write every trial as JSON to this file");
+  validate_cmd
+      ->add_option("--failures", max_failures, "List at most this many placements that moved")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  validate_cmd->add_option("--cache", cache_dir,
+                           "Folder caching clusters and referee pieces (default $PLINTH_CACHE; "
+                           "none when unset)");
+  add_scale_options(validate_cmd, validate_object_load, "object-", "objects' ");
+  add_scale_options(validate_cmd, load, "env-", "environments' ");
+  add_load_options(validate_cmd, load, false);
 
   // plinth models
   auto* models = app.add_subcommand("models", "List the generated models and their parameters");
@@ -323,6 +379,37 @@ int main(int argc, char** argv) {
         plinth::export_scene(export_path, env->model().mesh, object->model().mesh, poses);
       }
       std::cout << plinth::placement_text(*object, *env, result) << verdicts;
+      return 0;
+    }
+    if (validate_cmd->parsed()) {
+      validation.place.gravity_W =
+          Eigen::Vector3d(validate_gravity[0], validate_gravity[1], validate_gravity[2]);
+      if (!(validation.place.gravity_W.norm() > 0)) {
+        throw std::invalid_argument("--gravity must not be zero");
+      }
+      validation.place.clearance = false;  // the referee does not use it
+      validation.max_slope = max_slope_deg * M_PI / 180;
+      validation.cache_dir = cache_dir;
+      // every model loaded and clustered once, then every query
+      plinth::LoadOptions o = load;
+      o.scale = validate_object_load.scale;
+      o.longest_side = validate_object_load.longest_side;
+      std::vector<std::unique_ptr<plinth::PlacementModel>> owned;
+      std::vector<const plinth::PlacementModel*> objects, envs;
+      for (const std::string& path : validate_objects) {
+        owned.push_back(plinth::load_placement_model(path, o, cache_dir));
+        objects.push_back(owned.back().get());
+      }
+      for (const std::string& path : validate_envs) {
+        owned.push_back(plinth::load_placement_model(path, load, cache_dir));
+        envs.push_back(owned.back().get());
+      }
+      const plinth::ValidationReport report = plinth::validate(objects, envs, validation);
+      if (!validate_json.empty()) {
+        plinth::write_file_atomically(
+            validate_json, plinth::validation_json(objects, envs, report).dump(1) + "\n");
+      }
+      std::cout << plinth::validation_text(objects, envs, report, max_failures);
       return 0;
     }
     if (models->parsed()) {

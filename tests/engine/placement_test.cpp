@@ -463,7 +463,9 @@ TEST(PlacementRealData, ACanOnTheCapturedTableAtAFreeSpotAndNotWhereTheMugIs) {
   const Placement& p = free_spot.placements[0];
   EXPECT_TRUE(p.at_click);
   EXPECT_GT(std::abs(contact_of(*can, p).n_M.z()), 0.99);
-  EXPECT_GT(p.margin, 0.02);
+  // (the margin of the rim it settles on: the scan's base rocks 2.5 degrees off its fitted plane
+  // onto the rim, measured 16.5 mm from the CoG line)
+  EXPECT_GT(p.margin, 0.01);
   // just in front of the captured mug, on the table: the can's base collides with the mug
   options.contact_points_O = {Eigen::Vector3d(-0.0093, 0.0842, 0.0)};
   options.all = true;
