@@ -653,7 +653,12 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   // cluster can hook the support, not being CONVEX; a convex patch must hold like a rest does
   const PlacementKind kind = t < 0 ? PlacementKind::kHang : PlacementKind::kRest;
   const bool hooks = kind == PlacementKind::kHang && o.convexity != Convexity::kConvex;
-  if (!hooks && (margin < options.min_margin - 1e-9 || settled.tilt > options.max_settle_tilt)) {
+  // (t: the CoG's height over the support along gravity; atan(margin / t) is the angle the
+  // object must be tipped through to fall)
+  const bool fragile =
+      kind == PlacementKind::kRest && std::atan2(margin, t) < options.min_tip_angle;
+  if (!hooks &&
+      (margin < options.min_margin - 1e-9 || settled.tilt > options.max_settle_tilt || fragile)) {
     out.rejected_by = PlacementTest::kStability;
     return out;
   }

@@ -139,6 +139,10 @@ struct PlacementOptions {
   double friction = 0.8;
   /// Smallest stability margin (CoG line to support hull edge) of a resting placement, metres.
   double min_margin = 0.001;
+  /// Smallest angle a resting object must be tipped through before it falls (its margin seen
+  /// from its CoG), radians: a tall object on a narrow strip stays in theory and falls at the
+  /// first nudge (the referee's drop is one).
+  double min_tip_angle = 8.0 * 3.14159265358979323846 / 180.0;
   /// A resting object whose lowest touching points lie on a plane tilted more than this from its
   /// cluster's fitted plane would turn that far as it settles: not a rest there, radians.
   double max_settle_tilt = 3.0 * 3.14159265358979323846 / 180.0;

@@ -62,11 +62,49 @@ SettledSupport settle_support(std::span<const Eigen::Vector3d> points, const Eig
   for (size_t k = 0; k < points.size(); ++k) {
     P.row(Eigen::Index(k)) = points[k].transpose();
   }
-  const MatX3i H = convex_hull_3d(P);
+  MatX3i H = convex_hull_3d(P);
+  const bool coplanar = H.rows() == 0;
+  if (coplanar) {
+    // all on one tilted plane (or line): that plane through three points spanning it, if any
+    const Eigen::Index a = 0;
+    Eigen::Index b = 0;
+    for (Eigen::Index k = 1; k < P.rows(); ++k) {
+      if ((P.row(k) - P.row(a)).head<2>().norm() > (P.row(b) - P.row(a)).head<2>().norm()) {
+        b = k;
+      }
+    }
+    Eigen::Index c = -1;
+    double best = 0;
+    for (Eigen::Index k = 0; k < P.rows(); ++k) {
+      const Eigen::Vector2d u = (P.row(b) - P.row(a)).head<2>(),
+                            v = (P.row(k) - P.row(a)).head<2>();
+      const double area = std::abs(u.x() * v.y() - u.y() * v.x());
+      if (area > best) {
+        best = area;
+        c = k;
+      }
+    }
+    if (c < 0) {
+      return deepest(points, tolerance, false);
+    }
+    // both windings, so that one triangle faces up
+    H.resize(2, 3);
+    H << int32_t(a), int32_t(b), int32_t(c), int32_t(a), int32_t(c), int32_t(b);
+    const std::vector<Eigen::Vector2d> hull = [&] {
+      std::vector<Eigen::Vector2d> xy;
+      for (const Eigen::Vector3d& p : points) {
+        xy.push_back(p.head<2>());
+      }
+      return convex_hull_2d(std::move(xy));
+    }();
+    if (convex_polygon_margin(hull, g) < 0) {
+      return deepest(points, tolerance, false);
+    }
+  }
   for (Eigen::Index t = 0; t < H.rows(); ++t) {
     const Eigen::Vector3d a = P.row(H(t, 0)), b = P.row(H(t, 1)), c = P.row(H(t, 2));
     const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
-    if (!(n.z() > 1e-9) || !in_triangle(g, a.head<2>(), b.head<2>(), c.head<2>())) {
+    if (!(n.z() > 1e-9) || (!coplanar && !in_triangle(g, a.head<2>(), b.head<2>(), c.head<2>()))) {
       continue;
     }
     // the rest plane: every point whose depth comes within tolerance of it there

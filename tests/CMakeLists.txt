@@ -17,6 +17,7 @@ add_executable(plinth_tests
   engine/repair_test.cpp
   engine/scene_export_test.cpp
   engine/shared_datasets_test.cpp
+  engine/validation_test.cpp
   kernels/cluster_bounds_test.cpp
   kernels/cluster_samples_test.cpp
   kernels/convex_decomposition_test.cpp
@@ -34,6 +35,7 @@ add_executable(plinth_tests
   kernels/plane_fit_test.cpp
   kernels/ray_scene_test.cpp
   kernels/rigid_drop_test.cpp
+  kernels/settle_support_test.cpp
   kernels/spatial_partition_test.cpp
   kernels/union_find_test.cpp
   kernels/polygon_margin_test.cpp

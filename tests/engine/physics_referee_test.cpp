@@ -78,10 +78,9 @@ TEST(PhysicsReferee, EveryReportedRestOfABoxLikeObjectOnASlabStays) {
   EXPECT_EQ(stayed, reported) << ::testing::PrintToString(failures);
 }
 
-// a faceted cylinder and a 15 degree slope: measured 130 of 137 (94.9%); the failures are the
-// cylinder on clusters of two facets (the fitted plane rests it on their shared edge, and it
-// rolls) and the four-legged figure on its back on the slope. This guards the figure until
-// hull-facet contacts replace fitted planes for resting poses
+// a faceted cylinder and a 15 degree slope: measured 147 of 147 since rests settle on the
+// object's lowest points and need an 8 degree tipping angle (before: 225 of 237, the cylinder
+// rolling off strips of its side and the four-legged figure off its back on the slope)
 TEST(PhysicsReferee, PrecisionOnAFacetedCylinderAndASlope) {
   const double a = 15 * M_PI / 180;
   std::vector<std::string> failures;
@@ -92,7 +91,7 @@ TEST(PhysicsReferee, PrecisionOnAFacetedCylinderAndASlope) {
       "gen:tilted_plane", {0.0, -0.05 * std::cos(a), 0.25 * std::sin(a)}, &failures);
   const int stayed = flat.first + slope.first, reported = flat.second + slope.second;
   EXPECT_GT(reported, 100);
-  EXPECT_GE(double(stayed), 0.94 * reported) << ::testing::PrintToString(failures);
+  EXPECT_GE(double(stayed), 0.99 * reported) << ::testing::PrintToString(failures);
   std::printf("referee: %d of %d placements stay (%.1f%%)\n", stayed, reported,
               100.0 * stayed / reported);
 }

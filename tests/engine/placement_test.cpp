@@ -356,6 +356,7 @@ void expect_rests_on_body_and_handle(const PlacementModel& mug, const PlacementM
   options.all = true;
   options.clearance = false;
   options.min_margin = 0;  // the YCB mug leans on its handle with its CoG 0.5 mm inside
+  options.min_tip_angle = 0;
   const PlacementResult r = place(mug, table, click, options);
   bool side = false;
   for (const Placement& p : r.placements) {

@@ -254,6 +254,35 @@ TEST(Cli, PlaceValidateDropsEachPlacementInBullet) {
   EXPECT_EQ(j["physics_precision"], 1.0);
 }
 
+TEST(Cli, ValidateSweepsObjectsOverEnvironmentsAndWritesEveryTrial) {
+  const std::string json = (test::temp_dir() / "sweep.json").string();
+  const CliRun r = plinth(
+      "validate --object gen:cube gen:l_shape --env gen:table gen:box:x=1,y=1,z=0.05 "
+      "--clicks 3 --seed 5 --json " +
+      json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("2 objects x 2 environments: 12 queries"));
+  EXPECT_THAT(r.out, HasSubstr("judged placements stay (100.00%)"));
+  std::ifstream f(json);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["queries"], 12);
+  EXPECT_EQ(j["objects"].size(), 2u);
+  EXPECT_EQ(j["precision"], 1.0);
+  ASSERT_FALSE(j["trials"].empty());
+  EXPECT_EQ(j["trials"][0]["placement"]["position"].size(), 3u);
+  EXPECT_TRUE(j["trials"][0]["physics"]["stays"].get<bool>());
+}
+
+TEST(Cli, ValidateBadInputExitsTwoNamingIt) {
+  const CliRun missing = plinth("validate --object no/such/mug.ply --env gen:table");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("no/such/mug.ply"));
+  const CliRun gravity = plinth("validate --object gen:cube --env gen:table --gravity 0,0,0");
+  EXPECT_EQ(gravity.code, 2);
+  EXPECT_THAT(gravity.err, HasSubstr("--gravity"));
+  EXPECT_EQ(plinth("validate --object gen:cube").code, 2);  // no --env
+}
+
 TEST(Cli, ModelsListsEveryGenerator) {
   const CliRun r = plinth("models");
   ASSERT_EQ(r.code, 0);
