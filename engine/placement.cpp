@@ -594,9 +594,12 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const double mean = count > 0 ? sum / double(count) : 0.0;
   const double roughness =
       count > 1 ? std::sqrt(std::max(0.0, sum2 / double(count) - mean * mean)) : 0.0;
-  const double tolerance = std::max(options.support_tolerance, 2.0 * roughness);
-  // (measured from the 90th percentile of the overlaps, so that a single spike of a captured
-  // support does not stand for the whole contact)
+  // (the roughness is noise only on a captured cloud; a modelled support's heights are its shape)
+  const bool captured = env.model().from_cloud;
+  const double tolerance =
+      captured ? std::max(options.support_tolerance, 2.0 * roughness) : options.support_tolerance;
+  // (on a captured support, measured from the 90th percentile of the overlaps, so that a single
+  // spike of its noise does not stand for the whole contact; elsewhere from the largest)
   std::vector<double> gaps;
   for (const RaySample& r : samples) {
     if (r.on_env && r.on_object) {
@@ -604,7 +607,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     }
   }
   double contact = lift;
-  if (!gaps.empty()) {
+  if (captured && !gaps.empty()) {
     const size_t q = (gaps.size() * 9) / 10;
     std::nth_element(gaps.begin(), gaps.begin() + ptrdiff_t(std::min(q, gaps.size() - 1)),
                      gaps.end());
@@ -613,7 +616,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   std::vector<size_t> touching;
   for (size_t k = 0; k < samples.size(); ++k) {
     const RaySample& r = samples[k];
-    if (r.on_env && r.on_object && r.z_env - r.z_object >= contact - tolerance) {
+    if (r.on_env && r.on_object && (!captured || r.z_env - r.z_object >= contact - tolerance)) {
       touching.push_back(k);
     }
   }
@@ -630,14 +633,27 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const Eigen::Vector3d d_Q = p_WQ - e.p_MC;
   const Eigen::Vector2d q_E(d_Q.dot(e.u_M), d_Q.dot(e.w_M));
 
-  // the object rocks onto its own lowest touching points about the gravity line
-  // (kernels/settle_support): the percentile above forgives the environment's noise, this the
-  // fitted plane's tilt against the object's shape (a scanned base settles onto its rim, a
-  // curved patch onto its lowest strip)
+  // the object rocks onto its lowest touching points about the gravity line
+  // (kernels/settle_support), by the overlap of object and support on a modelled support, by
+  // the object's own shape alone on a captured one (whose noise the percentile above forgives):
+  // a scanned base settles onto its rim, a curved patch onto its lowest strip
   std::vector<Eigen::Vector3d> depths;
   depths.reserve(touching.size());
   for (const size_t k : touching) {
-    depths.emplace_back(samples[k].p_E.x(), samples[k].p_E.y(), -samples[k].z_object);
+    const RaySample& r = samples[k];
+    depths.emplace_back(r.p_E.x(), r.p_E.y(), captured ? -r.z_object : r.z_env - r.z_object);
+  }
+  // (on a modelled support, the cluster must be what touches: other parts of the object held
+  // lower elsewhere keep it off)
+  if (!captured) {
+    double deepest = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& d : depths) {
+      deepest = std::max(deepest, d.z());
+    }
+    if (deepest < lift - tolerance) {
+      out.rejected_by = PlacementTest::kStability;
+      return out;
+    }
   }
   const SettledSupport settled = settle_support(depths, q_E, tolerance, options.max_settle_tilt);
   std::vector<Eigen::Vector2d> support;
@@ -652,7 +668,10 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   // a hang trusts the paper's rule (the object swings into balance) only when the object's
   // cluster can hook the support, not being CONVEX; a convex patch must hold like a rest does
   const PlacementKind kind = t < 0 ? PlacementKind::kHang : PlacementKind::kRest;
-  const bool hooks = kind == PlacementKind::kHang && o.convexity != Convexity::kConvex;
+  // (and only when the environment's cluster lies within the object's: a handle around a bar,
+  // not a small patch of a box's edge under a wide board)
+  const bool hooks = kind == PlacementKind::kHang && o.convexity != Convexity::kConvex &&
+                     (rule.env_in_object || (rule.either && env_in_object()));
   // (t: the CoG's height over the support along gravity; atan(margin / t) is the angle the
   // object must be tipped through to fall)
   const bool fragile =
