@@ -2,6 +2,8 @@
 #include "engine/physics_referee.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 
 #include "engine/cluster_cache.h"
 #include "kernels/face_adjacency.h"
@@ -16,7 +18,35 @@ std::vector<MatX3d> convex_pieces(const Mesh& mesh, const ConvexDecompositionOpt
   CacheResult cache = CacheResult::kNone;
   const ConvexDecomposition d =
       cached_convex_decomposition(mesh, components, options, cache_dir, cache);
-  return piece_points(mesh.V, mesh.F, d);
+  std::vector<MatX3d> pieces = piece_points(mesh.V, mesh.F, d);
+
+  // a flat piece (an open sheet, a single board face) has no inside for Bullet to push out of:
+  // objects fall through it; it gets a back, kFlatThickness behind its faces
+  constexpr double kFlatThickness = 0.001;
+  std::vector<Eigen::Vector3d> normal(pieces.size(), Eigen::Vector3d::Zero());
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                          c = mesh.V.row(mesh.F(f, 2));
+    normal[size_t(d.face_piece[size_t(f)])] += (b - a).cross(c - a);
+  }
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    MatX3d& P = pieces[k];
+    if (P.rows() == 0 || !(normal[k].norm() > 0)) {
+      continue;
+    }
+    const Eigen::Vector3d n = normal[k].normalized();
+    const double offset = n.dot(P.row(0).transpose());
+    double thickness = 0;
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      thickness = std::max(thickness, std::abs(n.dot(P.row(i).transpose()) - offset));
+    }
+    if (thickness < 1e-4) {
+      MatX3d thick(2 * P.rows(), 3);
+      thick << P, (P.rowwise() - kFlatThickness * n.transpose());
+      P = std::move(thick);
+    }
+  }
+  return pieces;
 }
 
 RefereeVerdict referee(const std::vector<MatX3d>& object_pieces, const Eigen::Vector3d& p_OG,

@@ -37,7 +37,8 @@ struct RefereeOptions {
 /// The convex pieces the referee simulates a model with (point sets, their hulls used): each
 /// convex connected component whole, each concave one split by HACD to within
 /// options.concavity (kernels/convex_decomposition), cached in cache_dir when given (HACD takes
-/// seconds on a 16k-triangle scan).
+/// seconds on a 16k-triangle scan). A flat piece (an open sheet) gets a back 1 mm behind its
+/// faces, so that Bullet has an inside to push an object out of.
 std::vector<MatX3d> convex_pieces(const Mesh& mesh, const ConvexDecompositionOptions& options = {},
                                   const std::filesystem::path& cache_dir = {});
 

@@ -16,7 +16,7 @@ namespace plinth {
 struct ConvexDecompositionOptions {
   /// The deepest a piece's hull may stand off the surface it stands for, metres (HACD's
   /// concavity, given in the mesh's units rather than HACD's normalized ones).
-  double concavity = 0.005;
+  double concavity = 0.002;
   /// A component whose every face lies within this of its hull's surface is convex, metres.
   double convex_tolerance = 1e-4;
   /// A concave component with more faces than this is simplified by vertex clustering to at

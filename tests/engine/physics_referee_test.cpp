@@ -35,6 +35,25 @@ TEST(PhysicsReferee, ConvexPiecesSplitConcavePartsAndAreCached) {
   std::filesystem::remove_all(dir);
 }
 
+// an open sheet (one board face, a MORSE part's top) holds a cube: its piece gets a back
+TEST(PhysicsReferee, AFlatSheetHoldsAnObject) {
+  Mesh sheet;
+  sheet.V.resize(4, 3);
+  sheet.V << -0.5, -0.5, 0, 0.5, -0.5, 0, 0.5, 0.5, 0, -0.5, 0.5, 0;
+  sheet.F.resize(2, 3);
+  sheet.F << 0, 1, 2, 0, 2, 3;
+  const std::vector<MatX3d> pieces = convex_pieces(sheet);
+  ASSERT_EQ(pieces.size(), 1u);
+  EXPECT_NEAR(pieces[0].col(2).minCoeff(), -0.001, 1e-12);  // behind the up-facing faces
+  const auto cube = prepare("gen:cube");
+  Placement p;
+  p.X_WO.translation() = Eigen::Vector3d(0, 0, -cube->model().mesh.V.col(2).minCoeff());
+  const RefereeVerdict v =
+      referee(convex_pieces(cube->model().mesh), cube->model().centroid(), pieces, p);
+  EXPECT_TRUE(v.judged);
+  EXPECT_TRUE(v.stays) << v.moved;
+}
+
 // drop every placement plinth reports at the click; returns (stayed, reported)
 std::pair<int, int> drop_all(const std::vector<std::string>& objects, const std::string& env_spec,
                              const Eigen::Vector3d& click, std::vector<std::string>* failures) {
