@@ -81,7 +81,8 @@ const std::vector<Cluster>& PlacementModel::hull_facets() const {
   std::call_once(facets_once_, [&] {
     const Mesh& mesh = model_.mesh;
     // the convex hull's facets that can hold the object up (its CoG over them) and that no
-    // contact cluster already covers, as contact candidates numbered after the clusters
+    // CONVEX contact cluster already covers, as contact candidates numbered after the clusters
+    // (a scanned box's face often clusters as NOTCLASSIFIED, which Theorem 2 keeps off a table)
     hull_ = convex_hull_3d(mesh.V);
     const Eigen::Vector3d p_OG = model_.centroid();
     const int32_t first = int32_t(clusters_.clusters.size());
@@ -106,7 +107,8 @@ const std::vector<Cluster>& PlacementModel::hull_facets() const {
       }
       const bool covered =
           std::any_of(clusters_.clusters.begin(), clusters_.clusters.end(), [&](const Cluster& c) {
-            return c.contact && c.n_M.dot(k.n_M) > std::cos(2.0 * std::numbers::pi / 180) &&
+            return c.contact && c.convexity == Convexity::kConvex &&
+                   c.n_M.dot(k.n_M) > std::cos(2.0 * std::numbers::pi / 180) &&
                    std::abs((c.p_MC - k.p_MC).dot(k.n_M)) < 2.5e-3;
           });
       if (covered) {

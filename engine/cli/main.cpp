@@ -199,8 +199,16 @@ int main(int argc, char** argv) {
       ->add_option("--min-margin", place_options.min_margin,
                    "Smallest stability margin of a resting placement, metres")
       ->capture_default_str();
+  double tip_angle_deg = place_options.min_tip_angle * 180 / M_PI;
+  place
+      ->add_option("--min-tip-angle", tip_angle_deg,
+                   "Smallest angle a resting object must be tipped through to fall (margin seen "
+                   "from its CoG), degrees; 0 admits a bottle on its side")
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
   place->add_option("--cache", cache_dir,
-                    "Folder caching clustered models (default $PLINTH_CACHE; none when unset)");
+                    "Folder caching clustered models and referee pieces (default $PLINTH_CACHE; "
+                    "none when unset)");
   add_scale_options(place, object_load, "object-", "object ");
   add_scale_options(place, load, "env-", "environment ");
   add_load_options(place, load, false);
@@ -247,6 +255,12 @@ int main(int argc, char** argv) {
       ->add_option("--concavity", validation.pieces.concavity,
                    "Deepest a referee piece's hull may stand off its surface, metres")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  double validate_tip_angle_deg = validation.place.min_tip_angle * 180 / M_PI;
+  validate_cmd
+      ->add_option("--min-tip-angle", validate_tip_angle_deg,
+                   "Smallest tipping angle of a resting placement, degrees (see plinth place)")
+      ->check(CLI::Range(0.0, 90.0))
       ->capture_default_str();
   validate_cmd->add_option("--json", validate_json, "Write every trial as JSON to this file");
   validate_cmd
@@ -316,6 +330,7 @@ int main(int argc, char** argv) {
         place_options.contact_points_O.emplace_back(contacts[k], contacts[k + 1], contacts[k + 2]);
       }
       place_options.gravity_W = Eigen::Vector3d(gravity[0], gravity[1], gravity[2]);
+      place_options.min_tip_angle = tip_angle_deg * M_PI / 180;
       if (!export_path.empty()) {
         plinth::check_export_format(export_path);
       }
@@ -389,6 +404,7 @@ int main(int argc, char** argv) {
       }
       validation.place.clearance = false;  // the referee does not use it
       validation.max_slope = max_slope_deg * M_PI / 180;
+      validation.place.min_tip_angle = validate_tip_angle_deg * M_PI / 180;
       validation.cache_dir = cache_dir;
       // every model loaded and clustered once, then every query
       plinth::LoadOptions o = load;

@@ -12,6 +12,7 @@
 #include "datasets/generated/box_union.h"
 #include "engine/datasets_path.h"
 #include "engine/error.h"
+#include "tests/engine/drop_probability.h"
 #include "tests/engine/test_placement.h"
 #include "tests/test_files.h"
 
@@ -389,6 +390,51 @@ TEST(PlacementRealData, TheYcbMugOnItsSideRestsOnAHullFacetThroughBodyAndHandle)
   const auto table = prepare("gen:table");
   expect_rests_on_body_and_handle(*prepare((*root / "ycb/025_mug.ply").string()), *table,
                                   {0.0, 0.0, 0.75}, 0.04);
+}
+
+// every resting pose the quasi-static drop reference (trimesh's compute_stable_poses method,
+// tests/engine/drop_probability.h) gives 5% or more, plinth finds on a flat table, for every
+// YCB object: its placements' downward directions include the facet's normal within 5 degrees
+TEST(PlacementRealData, EveryYcbRestingPoseOfFivePercentOrMoreIsFound) {
+  const auto root = shared_datasets();
+  if (!root) {
+    GTEST_SKIP() << "shared datasets not found";
+  }
+  const auto slab = prepare("gen:box:x=1,y=1,z=0.05");
+  int poses = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(*root / "ycb")) {
+    if (entry.path().extension() != ".ply") {
+      continue;
+    }
+    const auto object = prepare(entry.path().string());
+    PlacementOptions options;
+    options.all = true;
+    options.clearance = false;
+    options.yaw_steps = 1;
+    // the quasi-static reference counts a bottle on the strip its side's hull gives; plinth
+    // rejects such rests by default (a nudge rolls them: the 8 degree tipping angle), and finds
+    // them when asked
+    options.min_margin = 0;
+    options.min_tip_angle = 0;
+    const PlacementResult r = place(*object, *slab, {0.0, 0.0, 0.05}, options);
+    for (const test::DropPose& d :
+         test::drop_poses(object->model().mesh.V, object->model().centroid())) {
+      if (d.probability < 0.05) {
+        break;
+      }
+      ++poses;
+      double best = M_PI;
+      for (const Placement& p : r.placements) {
+        const Eigen::Vector3d down_O = p.X_WO.linear().transpose() * Eigen::Vector3d(0, 0, -1);
+        best = std::min(best, std::acos(std::clamp(down_O.dot(d.n_O), -1.0, 1.0)));
+      }
+      EXPECT_LT(best, 5 * M_PI / 180)
+          << entry.path().filename().string() << ": the pose on " << d.n_O.transpose()
+          << " (probability " << d.probability << ") is " << best * 180 / M_PI
+          << " degrees from plinth's nearest";
+    }
+  }
+  EXPECT_GE(poses, 40);  // 20 objects, most with two or more likely poses
 }
 
 TEST(Placement, AllCandidatesGiveTheSameAnswerOnOneOrTwoThreads) {
