@@ -38,6 +38,10 @@ add_library(HACD::HACD UNKNOWN IMPORTED)
 set_target_properties(HACD::HACD PROPERTIES IMPORTED_LOCATION "${HACD_LIBRARY}"
                       INTERFACE_INCLUDE_DIRECTORIES "${HACD_INCLUDE_DIR}")
 
+# the reach test: orocos KDL (kinematics) and urdfdom (robot files)
+find_package(orocos_kdl REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+
 # SuiteSparse 5 ships no CMake config: find CXSparse and Mongoose by hand
 find_path(CXSPARSE_INCLUDE_DIR cs.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CXSPARSE_LIBRARY cxsparse REQUIRED)

@@ -15,6 +15,7 @@ add_library(plinth_engine STATIC
   read_pcd.cpp
   read_ply.cpp
   render.cpp
+  robot.cpp
   repair.cpp
   scene_export.cpp
   text_scanner.cpp
@@ -25,7 +26,7 @@ target_compile_definitions(plinth_engine PRIVATE
                            PLINTH_DATASETS_DEFAULT="${PLINTH_DATASETS_DEFAULT}")
 target_link_libraries(plinth_engine
   PUBLIC plinth_kernels plinth_datasets nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp TBB::tbb ${OpenCV_LIBS} plinth_warnings)
+  PRIVATE assimp::assimp PkgConfig::URDFDOM TBB::tbb ${OpenCV_LIBS} plinth_warnings)
 
 add_executable(plinth cli/main.cpp cli/demo.cpp)
 target_link_libraries(plinth PRIVATE plinth_engine CLI11::CLI11 plinth_warnings)

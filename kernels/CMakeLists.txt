@@ -1,6 +1,7 @@
 # kernels: hot loops over plain arrays, one algorithm per file; nothing here knows of files,
 # models, sweeps or the command line.
 add_library(plinth_kernels STATIC
+  arm_kinematics.cpp
   cluster_bounds.cpp
   cluster_samples.cpp
   convex_decomposition.cpp
@@ -25,5 +26,6 @@ add_library(plinth_kernels STATIC
   weld_vertices.cpp
 )
 target_include_directories(plinth_kernels PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree fcl PkgConfig::BULLET HACD::HACD TBB::tbb
+target_include_directories(plinth_kernels SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree fcl PkgConfig::BULLET HACD::HACD ${orocos_kdl_LIBRARIES} TBB::tbb
                       plinth_warnings)

@@ -14,10 +14,12 @@ add_executable(plinth_tests
   engine/read_pcd_test.cpp
   engine/read_ply_test.cpp
   engine/render_test.cpp
+  engine/robot_test.cpp
   engine/repair_test.cpp
   engine/scene_export_test.cpp
   engine/shared_datasets_test.cpp
   engine/validation_test.cpp
+  kernels/arm_kinematics_test.cpp
   kernels/cluster_bounds_test.cpp
   kernels/cluster_samples_test.cpp
   kernels/convex_decomposition_test.cpp
@@ -46,6 +48,7 @@ target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main TBB::
                       plinth_warnings)
 target_compile_definitions(plinth_tests PRIVATE
   PLINTH_BINARY="$<TARGET_FILE:plinth>"
-  PLINTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  PLINTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PLINTH_ROBOTS="${PROJECT_SOURCE_DIR}/datasets/robots")
 add_dependencies(plinth_tests plinth)
 gtest_discover_tests(plinth_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Forward and inverse kinematics of a serial arm with orocos KDL (this file is KDL's only
+// translation unit). The arm comes in as plain data (engine/robot reads it from a URDF).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace plinth {
+
+/// One joint of a serial chain: the fixed transform from the previous link's frame to the
+/// joint's frame, then a turn (revolute) or slide (prismatic) along `axis` in that frame; a fixed
+/// joint moves nothing.
+struct ArmJoint {
+  enum class Type { kRevolute, kPrismatic, kFixed };
+  std::string name;
+  Type type = Type::kFixed;
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< previous link P to joint frame J
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();         ///< unit, in J
+  double lower = 0, upper = 0;  ///< limits, radians or metres (moving joints only)
+};
+
+/// A serial chain from a base frame B to a tool frame T: joints in order from the base.
+struct ArmChain {
+  std::vector<ArmJoint> joints;
+  /// Number of moving joints.
+  int dof() const;
+};
+
+/// What an IK query tries.
+struct IkOptions {
+  int seeds = 16;                    ///< starts: the given seed, then fixed pseudo-random ones
+  int max_iterations = 200;          ///< per start
+  double position_tolerance = 1e-4;  ///< metres
+  double angle_tolerance = 1e-3;     ///< radians
+};
+
+/// Kinematics of one chain. Queries are const and safe on many threads (each builds its own
+/// solver).
+class ArmKinematics {
+ public:
+  /// Throws std::invalid_argument when a moving joint's limits are empty (lower > upper) or its
+  /// axis is zero.
+  explicit ArmKinematics(ArmChain chain);
+  ~ArmKinematics();
+  ArmKinematics(ArmKinematics&&) noexcept;
+
+  const ArmChain& chain() const { return chain_; }
+  int dof() const { return dof_; }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+
+  /// The tool's pose in the base frame at joint values q (dof() entries).
+  Eigen::Isometry3d forward(const Eigen::VectorXd& q) const;
+
+  /// Joint values within the limits that put the tool at X_BT (within the options' tolerances),
+  /// from `seed` first, then from further starts; nullopt when none converges.
+  std::optional<Eigen::VectorXd> inverse(const Eigen::Isometry3d& X_BT, const Eigen::VectorXd& seed,
+                                         const IkOptions& options = {}) const;
+
+ private:
+  struct Kdl;
+  ArmChain chain_;
+  int dof_ = 0;
+  Eigen::VectorXd lower_, upper_;
+  std::unique_ptr<Kdl> kdl_;
+};
+
+}  // namespace plinth
