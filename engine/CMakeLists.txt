@@ -14,6 +14,7 @@ add_library(plinth_engine STATIC
   read_off.cpp
   read_pcd.cpp
   read_ply.cpp
+  reach.cpp
   render.cpp
   robot.cpp
   repair.cpp

@@ -29,6 +29,8 @@ const char* placement_test_name(PlacementTest t) {
       return "inclusion";
     case PlacementTest::kStability:
       return "stability";
+    case PlacementTest::kReach:
+      return "reach";
     case PlacementTest::kCollision:
       return "collision";
   }
@@ -684,6 +686,19 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     return out;
   }
 
+  // reach: the arm holds the object at the touching pose and above it
+  ReachResult reached;
+  if (options.reach) {
+    Eigen::Isometry3d X_touch = X_WO;
+    X_touch.translation() += lift * n_E;
+    reached = reach(*options.reach, options.reach->X_OT.value_or(top_grasp(object.model())),
+                    X_touch, g_W);
+    if (!reached.reachable) {
+      out.rejected_by = PlacementTest::kReach;
+      return out;
+    }
+  }
+
   // collision: the touching pose lifted by the margin
   if (meshes_collide(
           object.collision(),
@@ -718,6 +733,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   p.yaw = c.yaw;
   p.margin = margin;
   p.click_distance = c.click_distance;
+  p.q_reach = reached.q;
+  p.q_preplace = reached.q_pre;
   p.clearance = options.clearance
                     ? mesh_distance(object.collision(), X_WO_lifted,
                                     env.clearance_mesh(e.id, kind == PlacementKind::kRest),

@@ -10,11 +10,13 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/clusters.h"
 #include "engine/model.h"
+#include "engine/reach.h"
 #include "kernels/cluster_samples.h"
 #include "kernels/mesh_collision.h"
 #include "kernels/ray_scene.h"
@@ -23,10 +25,10 @@ namespace plinth {
 
 /// The tests a candidate pose goes through, cheapest first; a rejected candidate records the
 /// first one it failed.
-enum class PlacementTest { kConvexity, kInclusion, kStability, kCollision };
-inline constexpr int kPlacementTests = 4;
+enum class PlacementTest { kConvexity, kInclusion, kStability, kReach, kCollision };
+inline constexpr int kPlacementTests = 5;
 
-/// "convexity", "inclusion", "stability" or "collision".
+/// "convexity", "inclusion", "stability", "reach" or "collision".
 const char* placement_test_name(PlacementTest t);
 
 /// How a placement holds: resting on its support, or hanging below it (the CoG under the
@@ -171,6 +173,9 @@ struct PlacementOptions {
   double min_facet_ratio = 1e-3;
   /// A contact point must lie within this distance of the object's surface, metres.
   double contact_tolerance = 0.01;
+  /// The robot that must reach each placement (after stability, before collision); unset: no
+  /// reach test.
+  std::optional<ReachOptions> reach;
 };
 
 /// A feasible placement.
@@ -188,6 +193,9 @@ struct Placement {
   /// when nothing is left.
   double clearance = 0;
   double click_distance = 0;  ///< from the object cluster's CoG to the click, metres
+  /// With a robot: the joints holding the object there and at the pre-place pose (empty
+  /// without one).
+  Eigen::VectorXd q_reach, q_preplace;
 };
 
 /// The answer to one query.

@@ -25,7 +25,11 @@ nlohmann::json placement_json(const Placement& p) {
           {"clearance", p.clearance},
           {"click_distance", p.click_distance},
           {"at_click", p.at_click},
-          {"yaw_deg", p.yaw * 180.0 / std::numbers::pi}};
+          {"yaw_deg", p.yaw * 180.0 / std::numbers::pi},
+          {"reach", p.q_reach.size() > 0 ? nlohmann::json(true) : nlohmann::json()},
+          {"joints", std::vector<double>(p.q_reach.data(), p.q_reach.data() + p.q_reach.size())},
+          {"preplace_joints",
+           std::vector<double>(p.q_preplace.data(), p.q_preplace.data() + p.q_preplace.size())}};
 }
 
 nlohmann::json placement_json(const PlacementModel& object, const PlacementModel& env,

@@ -9,7 +9,8 @@
 namespace plinth {
 
 /// One placement as JSON: position and quaternion [x, y, z, w] of X_WO, clusters, kind,
-/// contact, hull_facet, margin, clearance, click_distance, at_click, yaw_deg.
+/// contact, hull_facet, margin, clearance, click_distance, at_click, yaw_deg; reach (true, or
+/// null without a robot), joints and preplace_joints (radians or metres; empty without one).
 nlohmann::json placement_json(const Placement& placement);
 
 /// A placement query's answer as JSON (the `plinth place --json` format): placements (position

@@ -59,6 +59,10 @@ ArmKinematics::ArmKinematics(ArmChain chain) : chain_(std::move(chain)), kdl_(ne
   // tip after it)
   int k = 0;
   for (const ArmJoint& j : chain_.joints) {
+    reach_bound_ += j.X_PJ.translation().norm() +
+                    (j.type == ArmJoint::Type::kPrismatic
+                         ? std::max(std::abs(j.lower), std::abs(j.upper)) * j.axis.norm()
+                         : 0.0);
     const KDL::Frame F_PJ = to_kdl(j.X_PJ);
     if (j.type == ArmJoint::Type::kFixed) {
       kdl_->chain.addSegment(KDL::Segment(j.name, KDL::Joint(j.name, KDL::Joint::Fixed), F_PJ));
@@ -107,6 +111,9 @@ std::optional<Eigen::VectorXd> ArmKinematics::inverse(const Eigen::Isometry3d& X
   if (seed.size() != dof_) {
     throw std::invalid_argument("inverse kinematics: a seed of " + std::to_string(seed.size()) +
                                 " values for " + std::to_string(dof_) + " joints");
+  }
+  if (X_BT.translation().norm() > reach_bound_ + options.position_tolerance) {
+    return std::nullopt;
   }
   // one solver per call: KDL's solvers keep state
   KDL::ChainFkSolverPos_recursive fk(kdl_->chain);

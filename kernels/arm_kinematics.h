@@ -53,11 +53,16 @@ class ArmKinematics {
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
 
+  /// An upper bound of the tool's distance from the base origin at any joint values (the sum
+  /// of the joints' offsets and prismatic travels), metres: farther poses are out of reach.
+  double reach_bound() const { return reach_bound_; }
+
   /// The tool's pose in the base frame at joint values q (dof() entries).
   Eigen::Isometry3d forward(const Eigen::VectorXd& q) const;
 
   /// Joint values within the limits that put the tool at X_BT (within the options' tolerances),
-  /// from `seed` first, then from further starts; nullopt when none converges.
+  /// from `seed` first, then from further starts; nullopt when none converges (at once beyond
+  /// reach_bound()).
   std::optional<Eigen::VectorXd> inverse(const Eigen::Isometry3d& X_BT, const Eigen::VectorXd& seed,
                                          const IkOptions& options = {}) const;
 
@@ -66,6 +71,7 @@ class ArmKinematics {
   ArmChain chain_;
   int dof_ = 0;
   Eigen::VectorXd lower_, upper_;
+  double reach_bound_ = 0;
   std::unique_ptr<Kdl> kdl_;
 };
 

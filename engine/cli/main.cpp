@@ -23,6 +23,7 @@
 #include "engine/placement_summary.h"
 #include "engine/process_memory.h"
 #include "engine/render.h"
+#include "engine/robot.h"
 #include "engine/scene_export.h"
 #include "engine/validation.h"
 
@@ -199,6 +200,37 @@ int main(int argc, char** argv) {
       ->add_option("--min-margin", place_options.min_margin,
                    "Smallest stability margin of a resting placement, metres")
       ->capture_default_str();
+  std::string robot_path, base_link = "base_link", tool_link = "tool0";
+  std::vector<double> robot_base, grasp;
+  double preplace_lift = 0.10;
+  auto* robot_opt = place->add_option(
+      "--robot", robot_path,
+      "A URDF file: every placement must be reachable by its arm (held at the placement and "
+      "--preplace-lift above it)");
+  place->add_option("--base-link", base_link, "The arm's base link in the URDF")
+      ->needs(robot_opt)
+      ->capture_default_str();
+  place->add_option("--tool-link", tool_link, "The arm's tool link in the URDF")
+      ->needs(robot_opt)
+      ->capture_default_str();
+  place
+      ->add_option("--base", robot_base,
+                   "The arm base's pose in the environment: X,Y,Z[,YAW] (metres, degrees about "
+                   "z)")
+      ->delimiter(',')
+      ->needs(robot_opt);
+  place
+      ->add_option("--grasp", grasp,
+                   "The tool's pose in the object's frame: X,Y,Z,ROLL,PITCH,YAW (metres, degrees; "
+                   "default: from above, over the CoG at the top of the object)")
+      ->delimiter(',')
+      ->needs(robot_opt);
+  place
+      ->add_option("--preplace-lift", preplace_lift,
+                   "The pre-place pose: the placement lifted this far against gravity, metres")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(robot_opt)
+      ->capture_default_str();
   double tip_angle_deg = place_options.min_tip_angle * 180 / M_PI;
   place
       ->add_option("--min-tip-angle", tip_angle_deg,
@@ -331,6 +363,39 @@ int main(int argc, char** argv) {
       }
       place_options.gravity_W = Eigen::Vector3d(gravity[0], gravity[1], gravity[2]);
       place_options.min_tip_angle = tip_angle_deg * M_PI / 180;
+      if (!robot_path.empty()) {
+        // the arm, its base and the grasp
+        plinth::ReachOptions r;
+        r.arm = std::make_shared<const plinth::ArmKinematics>(
+            plinth::read_arm_chain(robot_path, base_link, tool_link));
+        if (!robot_base.empty() && robot_base.size() != 3 && robot_base.size() != 4) {
+          throw std::invalid_argument("--base takes X,Y,Z or X,Y,Z,YAW: " +
+                                      std::to_string(robot_base.size()) + " numbers given");
+        }
+        if (!robot_base.empty()) {
+          r.X_WB.translation() = Eigen::Vector3d(robot_base[0], robot_base[1], robot_base[2]);
+          if (robot_base.size() == 4) {
+            r.X_WB.linear() =
+                Eigen::AngleAxisd(robot_base[3] * M_PI / 180, Eigen::Vector3d::UnitZ())
+                    .toRotationMatrix();
+          }
+        }
+        if (!grasp.empty()) {
+          if (grasp.size() != 6) {
+            throw std::invalid_argument("--grasp takes X,Y,Z,ROLL,PITCH,YAW: " +
+                                        std::to_string(grasp.size()) + " numbers given");
+          }
+          Eigen::Isometry3d X_OT = Eigen::Isometry3d::Identity();
+          X_OT.translation() = Eigen::Vector3d(grasp[0], grasp[1], grasp[2]);
+          X_OT.linear() = (Eigen::AngleAxisd(grasp[5] * M_PI / 180, Eigen::Vector3d::UnitZ()) *
+                           Eigen::AngleAxisd(grasp[4] * M_PI / 180, Eigen::Vector3d::UnitY()) *
+                           Eigen::AngleAxisd(grasp[3] * M_PI / 180, Eigen::Vector3d::UnitX()))
+                              .toRotationMatrix();
+          r.X_OT = X_OT;
+        }
+        r.preplace_lift = preplace_lift;
+        place_options.reach = r;
+      }
       if (!export_path.empty()) {
         plinth::check_export_format(export_path);
       }

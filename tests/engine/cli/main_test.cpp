@@ -283,6 +283,39 @@ TEST(Cli, ValidateBadInputExitsTwoNamingIt) {
   EXPECT_EQ(plinth("validate --object gen:cube").code, 2);  // no --env
 }
 
+TEST(Cli, PlaceWithARobotKeepsWhatItsArmReaches) {
+  const std::string urdf = std::string(PLINTH_ROBOTS) + "/ur5.urdf";
+  const std::string json = (test::temp_dir() / "reach.json").string();
+  const CliRun near = plinth(
+      "place --object gen:cube --env gen:table:x=3,y=1 --click -0.8,0.1,0.75 "
+      "--robot " +
+      urdf + " --base -1.3,0,0.75,90 --json " + json);
+  ASSERT_EQ(near.code, 0) << near.err;
+  std::ifstream f(json);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  ASSERT_FALSE(j["placements"].empty());
+  EXPECT_EQ(j["placements"][0]["reach"], true);
+  EXPECT_EQ(j["placements"][0]["joints"].size(), 6u);
+  EXPECT_EQ(j["rejected"]["reach"], 0);
+  const CliRun far = plinth(
+      "place --object gen:cube --env gen:table:x=3,y=1 --click 1.2,0.1,0.75 "
+      "--robot " +
+      urdf + " --base -1.3,0,0.75");
+  ASSERT_EQ(far.code, 0) << far.err;
+  EXPECT_THAT(far.out, HasSubstr("48 rejected by reach"));
+  const CliRun missing = plinth(
+      "place --object gen:cube --env gen:table --click 0,0,0.75 "
+      "--robot no/arm.urdf");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("no/arm.urdf"));
+  const CliRun bad_grasp = plinth(
+      "place --object gen:cube --env gen:table --click 0,0,0.75 "
+      "--robot " +
+      urdf + " --grasp 1,2,3");
+  EXPECT_EQ(bad_grasp.code, 2);
+  EXPECT_THAT(bad_grasp.err, HasSubstr("--grasp takes"));
+}
+
 TEST(Cli, ModelsListsEveryGenerator) {
   const CliRun r = plinth("models");
   ASSERT_EQ(r.code, 0);
