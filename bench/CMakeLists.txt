@@ -14,6 +14,8 @@ endfunction()
 plinth_add_benchmark(model_bench)
 plinth_add_benchmark(cluster_bench)
 plinth_add_benchmark(place_bench)
+plinth_add_benchmark(reach_bench)
+target_compile_definitions(reach_bench PRIVATE PLINTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(place_bench PRIVATE embree)
 # the peer: CGAL's VSA, in its own translation unit
 target_sources(cluster_bench PRIVATE vsa_peer.cpp)
@@ -28,6 +30,9 @@ add_custom_target(bench-run
           --benchmark_out_format=json --benchmark_repetitions=3
           --benchmark_report_aggregates_only=true
   COMMAND $<TARGET_FILE:place_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/place_bench.json
+          --benchmark_out_format=json --benchmark_repetitions=3
+          --benchmark_report_aggregates_only=true
+  COMMAND $<TARGET_FILE:reach_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/reach_bench.json
           --benchmark_out_format=json --benchmark_repetitions=3
           --benchmark_report_aggregates_only=true
   DEPENDS ${PLINTH_BENCH_TARGETS}

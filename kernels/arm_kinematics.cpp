@@ -133,7 +133,9 @@ std::optional<Eigen::VectorXd> ArmKinematics::inverse(const Eigen::Isometry3d& X
       start(unsigned(k)) = s == 0 ? std::clamp(seed(k), lower_(k), upper_(k))
                                   : lower_(k) + u * (upper_(k) - lower_(k));
     }
-    if (lma.CartToJnt(start, target, out) < 0) {
+    // (Newton-Raphson with limits only from the given seed: from the others it rarely finds
+    // what LMA missed, and costs as much again)
+    if (lma.CartToJnt(start, target, out) < 0 && s == 0) {
       ik.CartToJnt(start, target, out);
     }
     int k = 0;
