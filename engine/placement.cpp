@@ -923,9 +923,15 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
       why << "the object has no contact cluster";
     } else {
       why << "no candidate passed: ";
+      // (the reach test only when there is a robot)
+      bool first = true;
       for (int t = 0; t < kPlacementTests; ++t) {
-        why << (t ? ", " : "") << result.rejected[size_t(t)] << " rejected by "
+        if (PlacementTest(t) == PlacementTest::kReach && !options.reach) {
+          continue;
+        }
+        why << (first ? "" : ", ") << result.rejected[size_t(t)] << " rejected by "
             << placement_test_name(PlacementTest(t));
+        first = false;
       }
     }
     result.note = why.str();

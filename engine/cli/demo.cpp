@@ -136,7 +136,9 @@ int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream&
                        "gen:bar_on_posts:bar=0.01,post=0.01", {0.05, 0.0, 0.3}, out) &&
        ok;
   out << "\nmore: plinth info MODEL [--json], plinth cluster MODEL [--json F] [--render PNG],\n"
-      << "      plinth place --object O --env E --click X,Y,Z [--json F] [--export F.glb],\n"
+      << "      plinth place --object O --env E --click X,Y,Z [--json F] [--export F.glb]\n"
+      << "                   [--validate] [--robot URDF --base X,Y,Z],\n"
+      << "      plinth validate --object O... --env E... [--clicks N],\n"
       << "      plinth models, plinth --help\n";
   return ok ? 0 : 1;
 }
