@@ -69,6 +69,19 @@ void add_load_options(CLI::App* cmd, plinth::LoadOptions& o, bool with_scale = t
       ->capture_default_str();
 }
 
+// the options of commands that read objects and environments: --cache, each side's scale, and
+// the load options (shared by both)
+void add_object_env_options(CLI::App* cmd, plinth::LoadOptions& object_load,
+                            plinth::LoadOptions& load, std::string& cache_dir,
+                            const std::string& objects, const std::string& envs) {
+  cmd->add_option("--cache", cache_dir,
+                  "Folder caching clustered models and referee pieces (default $PLINTH_CACHE; "
+                  "none when unset)");
+  add_scale_options(cmd, object_load, "object-", objects);
+  add_scale_options(cmd, load, "env-", envs);
+  add_load_options(cmd, load, false);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -238,12 +251,7 @@ int main(int argc, char** argv) {
                    "from its CoG), degrees; 0 admits a bottle on its side")
       ->check(CLI::Range(0.0, 90.0))
       ->capture_default_str();
-  place->add_option("--cache", cache_dir,
-                    "Folder caching clustered models and referee pieces (default $PLINTH_CACHE; "
-                    "none when unset)");
-  add_scale_options(place, object_load, "object-", "object ");
-  add_scale_options(place, load, "env-", "environment ");
-  add_load_options(place, load, false);
+  add_object_env_options(place, object_load, load, cache_dir, "object ", "environment ");
 
   // plinth validate
   std::vector<std::string> validate_objects, validate_envs;
@@ -299,12 +307,8 @@ int main(int argc, char** argv) {
       ->add_option("--failures", max_failures, "List at most this many placements that moved")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  validate_cmd->add_option("--cache", cache_dir,
-                           "Folder caching clusters and referee pieces (default $PLINTH_CACHE; "
-                           "none when unset)");
-  add_scale_options(validate_cmd, validate_object_load, "object-", "objects' ");
-  add_scale_options(validate_cmd, load, "env-", "environments' ");
-  add_load_options(validate_cmd, load, false);
+  add_object_env_options(validate_cmd, validate_object_load, load, cache_dir, "objects' ",
+                         "environments' ");
 
   // plinth models
   auto* models = app.add_subcommand("models", "List the generated models and their parameters");
