@@ -315,7 +315,8 @@ Eigen::Isometry3d candidate_pose(const Cluster& o, const Eigen::Vector3d& n_E, c
 }
 
 Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const Candidate& c,
-                 const PlacementOptions& options, const Eigen::Vector3d& up_W) {
+                 const PlacementOptions& options, const Eigen::Vector3d& up_W,
+                 const Eigen::Isometry3d& X_OT) {
   Outcome out;
   const Cluster& o = object.contact(c.object_cluster);
   const Cluster& e = env.clusters().clusters[size_t(c.env_cluster)];
@@ -691,8 +692,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   if (options.reach) {
     Eigen::Isometry3d X_touch = X_WO;
     X_touch.translation() += lift * n_E;
-    reached = reach(*options.reach, options.reach->X_OT.value_or(top_grasp(object.model())),
-                    X_touch, g_W);
+    reached = reach(*options.reach, X_OT, X_touch, g_W);
     if (!reached.reachable) {
       out.rejected_by = PlacementTest::kReach;
       return out;
@@ -768,6 +768,11 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
     throw std::invalid_argument("gravity must be a non-zero, finite vector");
   }
   const Eigen::Vector3d up_W = -options.gravity_W.normalized();
+  // the grasp the reach test holds the object by, once per query
+  const Eigen::Isometry3d X_OT =
+      options.reach && options.reach->X_OT
+          ? *options.reach->X_OT
+          : (options.reach ? top_grasp(object.model()) : Eigen::Isometry3d::Identity());
   const std::vector<Cluster>& env_clusters = env.clusters().clusters;
   const std::vector<Cluster>& object_clusters = object.clusters().clusters;
 
@@ -885,7 +890,7 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
     tbb::parallel_for(tbb::blocked_range<size_t>(0, candidates.size(), 16),
                       [&](const tbb::blocked_range<size_t>& range) {
                         for (size_t k = range.begin(); k != range.end(); ++k) {
-                          outcomes[k] = evaluate(object, env, candidates[k], options, up_W);
+                          outcomes[k] = evaluate(object, env, candidates[k], options, up_W, X_OT);
                         }
                       });
     for (const Outcome& outcome : outcomes) {
@@ -893,7 +898,7 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
     }
   } else {
     for (const Candidate& c : candidates) {
-      const Outcome outcome = evaluate(object, env, c, options, up_W);
+      const Outcome outcome = evaluate(object, env, c, options, up_W, X_OT);
       gather(outcome);
       if (outcome.feasible) {
         break;
