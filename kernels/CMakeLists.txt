@@ -1,6 +1,7 @@
 # kernels: hot loops over plain arrays, one algorithm per file; nothing here knows of files,
 # models, sweeps or the command line.
 add_library(plinth_kernels STATIC
+  arm_chain.cpp
   arm_kinematics.cpp
   cluster_bounds.cpp
   cluster_samples.cpp

@@ -35,14 +35,6 @@ Eigen::Isometry3d from_kdl(const KDL::Frame& F) {
 
 }  // namespace
 
-int ArmChain::dof() const {
-  int n = 0;
-  for (const ArmJoint& j : joints) {
-    n += j.type != ArmJoint::Type::kFixed ? 1 : 0;
-  }
-  return n;
-}
-
 struct ArmKinematics::Kdl {
   KDL::Chain chain;
   KDL::JntArray lower, upper;
@@ -58,11 +50,8 @@ ArmKinematics::ArmKinematics(ArmChain chain) : chain_(std::move(chain)), kdl_(ne
   // the axis there (KDL puts a joint's origin and axis in the parent's frame and the segment's
   // tip after it)
   int k = 0;
+  reach_bound_ = chain_reach_bound(chain_);
   for (const ArmJoint& j : chain_.joints) {
-    reach_bound_ += j.X_PJ.translation().norm() +
-                    (j.type == ArmJoint::Type::kPrismatic
-                         ? std::max(std::abs(j.lower), std::abs(j.upper)) * j.axis.norm()
-                         : 0.0);
     const KDL::Frame F_PJ = to_kdl(j.X_PJ);
     if (j.type == ArmJoint::Type::kFixed) {
       kdl_->chain.addSegment(KDL::Segment(j.name, KDL::Joint(j.name, KDL::Joint::Fixed), F_PJ));
@@ -156,9 +145,9 @@ std::optional<Eigen::VectorXd> ArmKinematics::inverse(const Eigen::Isometry3d& X
     }
     // accept only a solution within the limits and the tolerances
     bool inside = true;
-    for (int k = 0; k < dof_; ++k) {
+    for (int i = 0; i < dof_; ++i) {
       inside =
-          inside && out(unsigned(k)) >= lower_(k) - 1e-9 && out(unsigned(k)) <= upper_(k) + 1e-9;
+          inside && out(unsigned(i)) >= lower_(i) - 1e-9 && out(unsigned(i)) <= upper_(i) + 1e-9;
     }
     if (!inside) {
       continue;

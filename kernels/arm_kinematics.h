@@ -9,26 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "kernels/arm_chain.h"
+
 namespace plinth {
-
-/// One joint of a serial chain: the fixed transform from the previous link's frame to the
-/// joint's frame, then a turn (revolute) or slide (prismatic) along `axis` in that frame; a fixed
-/// joint moves nothing.
-struct ArmJoint {
-  enum class Type { kRevolute, kPrismatic, kFixed };
-  std::string name;
-  Type type = Type::kFixed;
-  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< previous link P to joint frame J
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();         ///< unit, in J
-  double lower = 0, upper = 0;  ///< limits, radians or metres (moving joints only)
-};
-
-/// A serial chain from a base frame B to a tool frame T: joints in order from the base.
-struct ArmChain {
-  std::vector<ArmJoint> joints;
-  /// Number of moving joints.
-  int dof() const;
-};
 
 /// What an IK query tries.
 struct IkOptions {

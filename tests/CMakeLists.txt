@@ -20,6 +20,7 @@ add_executable(plinth_tests
   engine/scene_export_test.cpp
   engine/shared_datasets_test.cpp
   engine/validation_test.cpp
+  kernels/arm_chain_test.cpp
   kernels/arm_kinematics_test.cpp
   kernels/cluster_bounds_test.cpp
   kernels/cluster_samples_test.cpp

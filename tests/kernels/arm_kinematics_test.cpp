@@ -6,25 +6,12 @@
 #include <random>
 
 #include "engine/robot.h"
+#include "tests/kernels/ur5_dh.h"
 
 namespace plinth {
 namespace {
 
-// the UR5's standard DH table (a, d, alpha), as datasets/robots/ur5.urdf is written from it
-constexpr double kA[6] = {0, -0.425, -0.39225, 0, 0, 0};
-constexpr double kD[6] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
-constexpr double kAlpha[6] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
-
-// the DH product Rz(q) Tz(d) Tx(a) Rx(alpha), joint by joint
-Eigen::Isometry3d dh_pose(const Eigen::VectorXd& q) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < 6; ++i) {
-    X = X * Eigen::AngleAxisd(q(i), Eigen::Vector3d::UnitZ()) *
-        Eigen::Translation3d(kA[i], 0, kD[i]) *
-        Eigen::AngleAxisd(kAlpha[i], Eigen::Vector3d::UnitX());
-  }
-  return X;
-}
+Eigen::Isometry3d dh_pose(const Eigen::VectorXd& q) { return test::ur5_dh_pose(q.data()); }
 
 ArmKinematics ur5() {
   return ArmKinematics(
