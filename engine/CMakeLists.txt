@@ -1,5 +1,6 @@
 # engine: the pipeline stages over plain data, and the command line (engine/cli).
 add_library(plinth_engine STATIC
+  cache_entry.cpp
   cluster_cache.cpp
   clusters.cpp
   datasets_path.cpp
