@@ -20,6 +20,7 @@ add_library(plinth_kernels STATIC
   plane_fit.cpp
   polygon_margin.cpp
   polygon_triangulation.cpp
+  reach_map.cpp
   rigid_drop.cpp
   ray_scene.cpp
   settle_support.cpp

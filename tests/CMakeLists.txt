@@ -38,6 +38,7 @@ add_executable(plinth_tests
   kernels/planar_clusters_test.cpp
   kernels/plane_fit_test.cpp
   kernels/ray_scene_test.cpp
+  kernels/reach_map_test.cpp
   kernels/rigid_drop_test.cpp
   kernels/settle_support_test.cpp
   kernels/spatial_partition_test.cpp
