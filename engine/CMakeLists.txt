@@ -16,6 +16,8 @@ add_library(plinth_engine STATIC
   read_pcd.cpp
   read_ply.cpp
   reach.cpp
+  reach_map_check.cpp
+  reach_map_file.cpp
   render.cpp
   robot.cpp
   repair.cpp

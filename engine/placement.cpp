@@ -287,6 +287,7 @@ struct Outcome {
   int64_t rays = 0;  // rays cast
   PlacementTest rejected_by = PlacementTest::kConvexity;
   Placement placement;
+  ReachCounts reach;  // the reach test's answer, counted
 };
 
 // a ray sample on the common plane and what its two rays found
@@ -687,16 +688,25 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     return out;
   }
 
-  // reach: the arm holds the object at the touching pose and above it
+  // reach: the arm holds the object at the touching pose and above it, by exact IK, or by the
+  // map now and exact IK once every other test has passed
+  Eigen::Isometry3d X_touch = X_WO;
+  X_touch.translation() += lift * n_E;
   ReachResult reached;
-  if (options.reach) {
-    Eigen::Isometry3d X_touch = X_WO;
-    X_touch.translation() += lift * n_E;
+  const bool by_map = options.reach && options.reach->map;
+  if (by_map && !map_reaches(*options.reach, X_OT, X_touch, g_W)) {
+    out.rejected_by = PlacementTest::kReach;
+    out.reach.map_rejected = 1;
+    return out;
+  }
+  const auto exact_reach = [&] {
     reached = reach(*options.reach, X_OT, X_touch, g_W);
-    if (!reached.reachable) {
-      out.rejected_by = PlacementTest::kReach;
-      return out;
-    }
+    (reached.reachable ? out.reach.ik_confirmed : out.reach.ik_rejected) = 1;
+    out.rejected_by = PlacementTest::kReach;
+    return reached.reachable;
+  };
+  if (options.reach && !by_map && !exact_reach()) {
+    return out;
   }
 
   // collision: the touching pose lifted by the margin
@@ -720,6 +730,9 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     out.rejected_by = PlacementTest::kCollision;
     return out;
   }
+  if (by_map && !exact_reach()) {
+    return out;
+  }
 
   out.feasible = true;
   Placement& p = out.placement;
@@ -735,6 +748,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   p.click_distance = c.click_distance;
   p.q_reach = reached.q;
   p.q_preplace = reached.q_pre;
+  p.reach_by_map = by_map;
   p.clearance = options.clearance
                     ? mesh_distance(object.collision(), X_WO_lifted,
                                     env.clearance_mesh(e.id, kind == PlacementKind::kRest),
@@ -879,6 +893,9 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
   auto gather = [&](const Outcome& outcome) {
     ++result.evaluated;
     result.rays += outcome.rays;
+    result.reach.map_rejected += outcome.reach.map_rejected;
+    result.reach.ik_rejected += outcome.reach.ik_rejected;
+    result.reach.ik_confirmed += outcome.reach.ik_confirmed;
     if (outcome.feasible) {
       result.placements.push_back(outcome.placement);
     } else {

@@ -194,8 +194,17 @@ struct Placement {
   double clearance = 0;
   double click_distance = 0;  ///< from the object cluster's CoG to the click, metres
   /// With a robot: the joints holding the object there and at the pre-place pose (empty
-  /// without one).
+  /// without one), from exact IK.
   Eigen::VectorXd q_reach, q_preplace;
+  /// With a robot: whether the reachability map passed it before exact IK confirmed it.
+  bool reach_by_map = false;
+};
+
+/// How the reach test answered, with a robot.
+struct ReachCounts {
+  int64_t map_rejected = 0;  ///< candidates the reachability map rejected
+  int64_t ik_rejected = 0;   ///< candidates exact IK rejected (map: that it had passed)
+  int64_t ik_confirmed = 0;  ///< candidates exact IK passed
 };
 
 /// The answer to one query.
@@ -209,6 +218,7 @@ struct PlacementResult {
   int32_t click_cluster = -1;                       ///< the environment cluster there
   std::vector<int32_t> env_clusters;                ///< environment clusters tried
   std::vector<int32_t> object_clusters;             ///< object clusters tried
+  ReachCounts reach;                                ///< with a robot: which answered the reach test
   std::string note;   ///< why there is no placement, when there is none
   double time_s = 0;  ///< the query's wall time
 };

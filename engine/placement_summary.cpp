@@ -27,6 +27,9 @@ nlohmann::json placement_json(const Placement& p) {
           {"at_click", p.at_click},
           {"yaw_deg", p.yaw * 180.0 / std::numbers::pi},
           {"reach", p.q_reach.size() > 0 ? nlohmann::json(true) : nlohmann::json()},
+          {"reach_by", p.q_reach.size() == 0 ? nlohmann::json()
+                       : p.reach_by_map      ? nlohmann::json("map, confirmed by ik")
+                                             : nlohmann::json("ik")},
           {"joints", std::vector<double>(p.q_reach.data(), p.q_reach.data() + p.q_reach.size())},
           {"preplace_joints",
            std::vector<double>(p.q_preplace.data(), p.q_preplace.data() + p.q_preplace.size())}};
@@ -49,6 +52,10 @@ nlohmann::json placement_json(const PlacementModel& object, const PlacementModel
       {"env", env.model().source},
       {"placements", placements},
       {"rejected", rejected},
+      {"reach_answers",
+       {{"map_rejected", r.reach.map_rejected},
+        {"ik_rejected", r.reach.ik_rejected},
+        {"ik_confirmed", r.reach.ik_confirmed}}},
       {"candidates", r.candidates},
       {"evaluated", r.evaluated},
       {"rays", r.rays},
@@ -71,6 +78,11 @@ std::string placement_text(const PlacementModel& object, const PlacementModel& e
   out << "candidates   " << r.candidates << " (" << r.evaluated << " tested; rejected:";
   for (int t = 0; t < kPlacementTests; ++t) {
     out << " " << r.rejected[size_t(t)] << " " << placement_test_name(PlacementTest(t));
+  }
+  if (r.reach.map_rejected + r.reach.ik_rejected + r.reach.ik_confirmed > 0) {
+    out << ")\nreach        " << r.reach.map_rejected << " rejected by the map, "
+        << r.reach.ik_rejected << " by exact IK, " << r.reach.ik_confirmed
+        << " confirmed by exact IK";
   }
   char time[64];
   std::snprintf(time, sizeof time, "%.3f", r.time_s * 1e3);

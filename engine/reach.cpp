@@ -12,6 +12,18 @@ Eigen::Isometry3d top_grasp(const Model& object) {
   return X_OT;
 }
 
+namespace {
+
+// the pre-place pose: X_WO lifted against gravity
+Eigen::Isometry3d preplace(const ReachOptions& options, const Eigen::Isometry3d& X_WO,
+                           const Eigen::Vector3d& gravity_W) {
+  Eigen::Isometry3d X_WO_pre = X_WO;
+  X_WO_pre.translation() -= options.preplace_lift * gravity_W.normalized();
+  return X_WO_pre;
+}
+
+}  // namespace
+
 ReachResult reach(const ReachOptions& options, const Eigen::Isometry3d& X_OT,
                   const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& gravity_W) {
   ReachResult r;
@@ -25,9 +37,7 @@ ReachResult reach(const ReachOptions& options, const Eigen::Isometry3d& X_OT,
     return r;
   }
   // and above it, from there
-  Eigen::Isometry3d X_WO_pre = X_WO;
-  X_WO_pre.translation() -= options.preplace_lift * gravity_W.normalized();
-  const auto q_pre = arm.inverse(X_BW * X_WO_pre * X_OT, *q, options.ik);
+  const auto q_pre = arm.inverse(X_BW * preplace(options, X_WO, gravity_W) * X_OT, *q, options.ik);
   if (!q_pre) {
     return r;
   }
@@ -35,6 +45,16 @@ ReachResult reach(const ReachOptions& options, const Eigen::Isometry3d& X_OT,
   r.q = *q;
   r.q_pre = *q_pre;
   return r;
+}
+
+bool map_reaches(const ReachOptions& options, const Eigen::Isometry3d& X_OT,
+                 const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& gravity_W) {
+  if (!options.map) {
+    return false;
+  }
+  const Eigen::Isometry3d X_BW = options.X_WB.inverse();
+  return options.map->reachable(X_BW * X_WO * X_OT) &&
+         options.map->reachable(X_BW * preplace(options, X_WO, gravity_W) * X_OT);
 }
 
 }  // namespace plinth

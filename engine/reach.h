@@ -8,6 +8,7 @@
 
 #include "engine/model.h"
 #include "kernels/arm_kinematics.h"
+#include "kernels/reach_map.h"
 
 namespace plinth {
 
@@ -20,6 +21,9 @@ struct ReachOptions {
   /// The pre-place pose: the placement lifted this far against gravity, metres.
   double preplace_lift = 0.10;
   IkOptions ik;
+  /// The arm's reachability map (in B), when set: the search's reach test answers from it, and
+  /// exact IK confirms only the candidates that pass every other test (the ones reported).
+  std::shared_ptr<const ReachMap> map;
 };
 
 /// A grasp from above: the tool over the object's CoG at the top of its bounding box (in O),
@@ -38,5 +42,10 @@ struct ReachResult {
 /// one arm configuration family).
 ReachResult reach(const ReachOptions& options, const Eigen::Isometry3d& X_OT,
                   const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& gravity_W);
+
+/// Whether options.map holds the hand at X_WO with the grasp X_OT and at the pre-place pose
+/// (as reach(), by two bit lookups); false without a map.
+bool map_reaches(const ReachOptions& options, const Eigen::Isometry3d& X_OT,
+                 const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& gravity_W);
 
 }  // namespace plinth

@@ -13,6 +13,8 @@ add_executable(plinth_tests
   engine/read_off_test.cpp
   engine/read_pcd_test.cpp
   engine/read_ply_test.cpp
+  engine/reach_map_check_test.cpp
+  engine/reach_map_file_test.cpp
   engine/reach_test.cpp
   engine/render_test.cpp
   engine/robot_test.cpp

@@ -64,5 +64,42 @@ TEST(Reach, OnAWideTableFarPlacementsAreRejectedAndNearOnesAccepted) {
   EXPECT_FALSE(place(*cube, *table, {1.2, 0.1, 0.75}, options).placements.empty());
 }
 
+// the same with the UR5's map: the map answers the far end, exact IK confirms what is reported
+TEST(Reach, WithAMapTheMapRejectsAndExactIkConfirmsTheReportedPlacements) {
+  const auto cube = prepare("gen:cube");
+  const auto table = prepare("gen:table:x=3,y=1");
+  PlacementOptions options;
+  options.all = true;
+  options.clearance = false;
+  options.reach = ur5_at({-1.3, 0.0, 0.75});
+  options.reach->map =
+      std::make_shared<const ReachMap>(build_reach_map(options.reach->arm->chain(), {}));
+
+  const PlacementResult far = place(*cube, *table, {1.2, 0.1, 0.75}, options);
+  EXPECT_TRUE(far.placements.empty());
+  EXPECT_EQ(far.reach.map_rejected, far.rejected[size_t(PlacementTest::kReach)]);
+  EXPECT_GT(far.reach.map_rejected, 0);
+  EXPECT_EQ(far.reach.ik_confirmed + far.reach.ik_rejected, 0);  // no IK at all
+
+  const PlacementResult near = place(*cube, *table, {-0.8, 0.1, 0.75}, options);
+  ASSERT_FALSE(near.placements.empty()) << near.note;
+  // every reported placement is confirmed by IK, and only those were solved
+  EXPECT_EQ(near.reach.ik_confirmed, int64_t(near.placements.size()));
+  for (const Placement& p : near.placements) {
+    EXPECT_TRUE(p.reach_by_map);
+    ASSERT_EQ(p.q_reach.size(), 6);
+    const Eigen::Isometry3d X_WT = options.reach->X_WB * options.reach->arm->forward(p.q_reach);
+    EXPECT_LT((X_WT.translation() - (p.X_WO * top_grasp(cube->model())).translation()).norm(),
+              1e-3);
+  }
+  // the same placements as exact IK alone finds
+  ReachOptions by_ik = *options.reach;
+  by_ik.map.reset();
+  options.reach = by_ik;
+  const PlacementResult exact = place(*cube, *table, {-0.8, 0.1, 0.75}, options);
+  EXPECT_EQ(exact.placements.size(), near.placements.size());
+  EXPECT_EQ(exact.reach.map_rejected, 0);
+}
+
 }  // namespace
 }  // namespace plinth
