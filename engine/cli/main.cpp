@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // plinth's command line: parses, calls the engine, prints. Exit codes: 0 success, 2 bad input
 // (a file or an argument), 1 an internal failure.
+#include <tbb/task_arena.h>
+
 #include <CLI/CLI.hpp>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +25,8 @@
 #include "engine/placement.h"
 #include "engine/placement_summary.h"
 #include "engine/process_memory.h"
+#include "engine/reach_map_check.h"
+#include "engine/reach_map_file.h"
 #include "engine/render.h"
 #include "engine/robot.h"
 #include "engine/scene_export.h"
@@ -80,6 +85,90 @@ void add_object_env_options(CLI::App* cmd, plinth::LoadOptions& object_load,
   add_scale_options(cmd, object_load, "object-", objects);
   add_scale_options(cmd, load, "env-", envs);
   add_load_options(cmd, load, false);
+}
+
+// plinth reach-map: build (or read, or take from the cache) a map, check it, print it
+int run_reach_map(const plinth::ReachMapSource& source, const std::string& inspect,
+                  const std::string& out_path, const std::string& cache_dir, int check_poses,
+                  uint64_t seed, const std::string& json_path) {
+  if (inspect.empty() && source.urdf.empty()) {
+    throw std::invalid_argument("reach-map needs --robot URDF (to build a map) or --inspect FILE");
+  }
+  // the map: read, from the cache, or built
+  const auto start = std::chrono::steady_clock::now();
+  plinth::ReachMapOptions options = source.options;
+  plinth::CacheResult cached = plinth::CacheResult::kNone;
+  const plinth::ReachMap map =
+      !inspect.empty()
+          ? plinth::read_reach_map(inspect, source.urdf.empty() ? nullptr : &source, &options)
+          : plinth::cached_reach_map(source, out_path.empty() ? cache_dir : "", cached);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!out_path.empty()) {
+    plinth::write_reach_map(out_path, map, source);
+  }
+  const std::string how = !inspect.empty()                      ? "read from " + inspect
+                          : cached == plinth::CacheResult::kHit ? "read from the cache"
+                                                                : "built";
+  nlohmann::json j = {
+      {"robot", source.urdf.empty() ? nlohmann::json() : nlohmann::json(source.urdf)},
+      {"base_link", source.base_link},
+      {"tool_link", source.tool_link},
+      {"voxel", map.voxel},
+      {"cells", map.cells},
+      {"directions", 6 * map.direction_cells * map.direction_cells},
+      {"rolls", map.rolls},
+      {"key_offset", map.key_offset},
+      {"missing", options.missing},
+      {"bins", map.bins()},
+      {"reached", map.reached_bins()},
+      {"bytes", map.bits.size() * 8},
+      {"samples", map.samples},
+      {"rounds", map.rounds},
+      {"last_round_new", map.missing},
+      {"source", how},
+      {"time_s", seconds},
+      {"threads", tbb::this_task_arena::max_concurrency()}};
+  std::printf(
+      "map          %g m voxels, %d^3 cells, %d approach directions, %d roll%s; key point "
+      "%g m behind the tool\n",
+      map.voxel, map.cells, 6 * map.direction_cells * map.direction_cells, map.rolls,
+      map.rolls == 1 ? " (the last joint turns the tool freely)" : "s", map.key_offset);
+  std::printf("bins         %llu, %llu reached (%.1f%%); %.2f MB\n",
+              static_cast<unsigned long long>(map.bins()),
+              static_cast<unsigned long long>(map.reached_bins()),
+              100.0 * double(map.reached_bins()) / double(map.bins()),
+              double(map.bits.size() * 8) / 1e6);
+  std::printf(
+      "sampling     %llu joint samples in %d rounds; the last found new bins for %.4f%% "
+      "of its samples\n",
+      static_cast<unsigned long long>(map.samples), map.rounds, 100 * map.missing);
+  std::printf("source       %s in %.2f s (%d threads)\n", how.c_str(), seconds,
+              tbb::this_task_arena::max_concurrency());
+  if (!out_path.empty()) {
+    std::printf("written      %s\n", out_path.c_str());
+  }
+  // how well it answers for exact IK
+  if (check_poses > 0) {
+    const plinth::ArmKinematics arm(
+        plinth::read_arm_chain(source.urdf, source.base_link, source.tool_link));
+    const auto check_start = std::chrono::steady_clock::now();
+    const plinth::ReachMapCheck c = plinth::check_reach_map(map, arm, check_poses, seed);
+    const double check_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - check_start).count();
+    std::printf(
+        "check        %d hand poses: %.2f%% agree with exact IK (the map alone says yes "
+        "%d, IK alone %d); %d reachable by IK; %.1f s\n",
+        c.poses, 100.0 * c.agree / std::max(c.poses, 1), c.map_only, c.ik_only, c.reachable,
+        check_s);
+    j["check"] = {{"poses", c.poses},     {"agree", c.agree},         {"map_only", c.map_only},
+                  {"ik_only", c.ik_only}, {"reachable", c.reachable}, {"seed", seed},
+                  {"time_s", check_s}};
+  }
+  if (!json_path.empty()) {
+    plinth::write_file_atomically(json_path, j.dump(2) + "\n");
+  }
+  return 0;
 }
 
 }  // namespace
@@ -244,6 +333,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->needs(robot_opt)
       ->capture_default_str();
+  std::string reach_map_path;
+  place
+      ->add_option("--reach-map", reach_map_path,
+                   "Answer the reach test from a reachability map, exact IK confirming only the "
+                   "placements reported: FILE (from plinth reach-map --out) or 'auto' (the "
+                   "robot's default map, kept in the --cache folder)")
+      ->needs(robot_opt);
   double tip_angle_deg = place_options.min_tip_angle * 180 / M_PI;
   place
       ->add_option("--min-tip-angle", tip_angle_deg,
@@ -309,6 +405,57 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   add_object_env_options(validate_cmd, validate_object_load, load, cache_dir, "objects' ",
                          "environments' ");
+
+  // plinth reach-map
+  auto* reach_map_cmd = app.add_subcommand(
+      "reach-map",
+      "Build a robot arm's reachability map (hand positions x approach directions x rolls that "
+      "some joint values reach), or inspect one; --check compares it with exact IK");
+  plinth::ReachMapSource map_source{"", "base_link", "tool0", {}};
+  std::string map_out, map_inspect, map_json;
+  int map_check = 0;
+  uint64_t map_seed = 1;
+  auto* map_robot = reach_map_cmd->add_option("--robot", map_source.urdf, "The robot's URDF file");
+  reach_map_cmd->add_option("--base-link", map_source.base_link, "The arm's base link")
+      ->capture_default_str();
+  reach_map_cmd->add_option("--tool-link", map_source.tool_link, "The arm's tool link")
+      ->capture_default_str();
+  reach_map_cmd->add_option("--voxel", map_source.options.voxel, "Edge of a position cell, metres")
+      ->check(CLI::Range(1e-3, 10.0))
+      ->capture_default_str();
+  reach_map_cmd
+      ->add_option("--directions", map_source.options.direction_cells,
+                   "Approach-direction cells along each cube-face edge (6 N^2 directions)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  reach_map_cmd
+      ->add_option("--rolls", map_source.options.rolls,
+                   "Roll cells about the approach; 0: 1 when the last joint turns the tool freely, "
+                   "else 8")
+      ->check(CLI::Range(0, 360))
+      ->capture_default_str();
+  reach_map_cmd
+      ->add_option("--missing", map_source.options.missing,
+                   "Stop sampling when fewer than this share of a round's joint samples find a new "
+                   "bin")
+      ->check(CLI::Range(1e-7, 0.5))
+      ->capture_default_str();
+  auto* map_out_opt =
+      reach_map_cmd->add_option("--out", map_out, "Write the map to this file")->needs(map_robot);
+  auto* map_inspect_opt =
+      reach_map_cmd->add_option("--inspect", map_inspect, "Read this map file instead of building")
+          ->excludes(map_out_opt);
+  reach_map_cmd
+      ->add_option("--check", map_check,
+                   "Ask the map and exact IK about N random hand poses (half from random joint "
+                   "values, half uniform in the reach ball) and print how often they agree")
+      ->check(CLI::Range(0, 10000000))
+      ->needs(map_robot);
+  reach_map_cmd->add_option("--seed", map_seed, "Seed of the --check poses")->capture_default_str();
+  reach_map_cmd->add_option("--json", map_json, "Write what is printed as JSON to this file");
+  reach_map_cmd->add_option("--cache", cache_dir,
+                            "Keep built maps in this folder (default: $PLINTH_CACHE)");
+  (void)map_inspect_opt;
 
   // plinth models
   auto* models = app.add_subcommand("models", "List the generated models and their parameters");
@@ -398,6 +545,18 @@ int main(int argc, char** argv) {
           r.X_OT = X_OT;
         }
         r.preplace_lift = preplace_lift;
+        if (!reach_map_path.empty()) {
+          // the reachability map: a file of the user's, or the default map from the cache
+          const plinth::ReachMapSource source{robot_path, base_link, tool_link, {}};
+          if (reach_map_path == "auto") {
+            plinth::CacheResult got;
+            r.map = std::make_shared<const plinth::ReachMap>(
+                plinth::cached_reach_map(source, cache_dir, got));
+          } else {
+            r.map = std::make_shared<const plinth::ReachMap>(
+                plinth::read_reach_map(reach_map_path, &source));
+          }
+        }
         place_options.reach = r;
       }
       if (!export_path.empty()) {
@@ -496,6 +655,10 @@ int main(int argc, char** argv) {
       }
       std::cout << plinth::validation_text(objects, envs, report, max_failures);
       return 0;
+    }
+    if (reach_map_cmd->parsed()) {
+      return run_reach_map(map_source, map_inspect, map_out, cache_dir, map_check, map_seed,
+                           map_json);
     }
     if (models->parsed()) {
       for (const auto& g : plinth::gen::generators()) {

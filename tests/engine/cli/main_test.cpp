@@ -316,6 +316,60 @@ TEST(Cli, PlaceWithARobotKeepsWhatItsArmReaches) {
   EXPECT_THAT(bad_grasp.err, HasSubstr("--grasp takes"));
 }
 
+TEST(Cli, ReachMapBuildsInspectsChecksAndAnswersPlace) {
+  const std::string urdf = std::string(PLINTH_ROBOTS) + "/ur5.urdf";
+  const std::string map = (test::temp_dir() / "ur5.prm").string();
+  const std::string json = (test::temp_dir() / "map.json").string();
+  // built coarse, written, checked against exact IK
+  const CliRun built = plinth("reach-map --robot " + urdf + " --voxel 0.1 --directions 2 --out " +
+                              map + " --check 200 --json " + json);
+  ASSERT_EQ(built.code, 0) << built.err;
+  EXPECT_THAT(built.out, HasSubstr("24 approach directions"));
+  EXPECT_THAT(built.out, HasSubstr("200 hand poses"));
+  std::ifstream f(json);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["voxel"], 0.1);
+  EXPECT_EQ(j["check"]["poses"], 200);
+  EXPECT_GT(j["check"]["agree"].get<int>(), 180);
+  // inspected: the same map
+  const CliRun inspected = plinth("reach-map --inspect " + map);
+  ASSERT_EQ(inspected.code, 0) << inspected.err;
+  EXPECT_THAT(inspected.out, HasSubstr("read from " + map));
+  EXPECT_THAT(inspected.out, HasSubstr(std::to_string(j["reached"].get<uint64_t>()) + " reached"));
+  // place answers from it: the map rejects the far end, IK confirms the near one
+  const std::string place_json = (test::temp_dir() / "place.json").string();
+  const CliRun near =
+      plinth("place --object gen:cube --env gen:table:x=3,y=1 --click -0.8,0.1,0.75 --robot " +
+             urdf + " --base -1.3,0,0.75 --reach-map " + map + " --json " + place_json);
+  ASSERT_EQ(near.code, 0) << near.err;
+  std::ifstream g(place_json);
+  const nlohmann::json p = nlohmann::json::parse(g);
+  ASSERT_FALSE(p["placements"].empty());
+  EXPECT_EQ(p["placements"][0]["reach_by"], "map, confirmed by ik");
+  EXPECT_EQ(p["reach_answers"]["ik_confirmed"], 1);
+  const CliRun far =
+      plinth("place --object gen:cube --env gen:table:x=3,y=1 --click 1.2,0.1,0.75 --robot " +
+             urdf + " --base -1.3,0,0.75 --reach-map " + map);
+  ASSERT_EQ(far.code, 0) << far.err;
+  EXPECT_THAT(far.out, HasSubstr("48 rejected by the map, 0 by exact IK"));
+  // another arm's map, a damaged one, and no robot: errors naming the file or the option
+  const CliRun other = plinth("place --object gen:cube --env gen:table --click 0,0,0.75 --robot " +
+                              urdf + " --tool-link link_6 --reach-map " + map);
+  EXPECT_EQ(other.code, 2);
+  EXPECT_THAT(other.err, HasSubstr("built for another URDF"));
+  {
+    std::ofstream damage(map, std::ios::binary | std::ios::in | std::ios::out);
+    damage.seekp(200);
+    damage.put('\x7f');
+  }
+  const CliRun damaged = plinth("reach-map --inspect " + map);
+  EXPECT_EQ(damaged.code, 2);
+  EXPECT_THAT(damaged.err, HasSubstr(map + ": "));
+  const CliRun nothing = plinth("reach-map");
+  EXPECT_EQ(nothing.code, 2);
+  EXPECT_THAT(nothing.err, HasSubstr("--robot URDF"));
+}
+
 TEST(Cli, ModelsListsEveryGenerator) {
   const CliRun r = plinth("models");
   ASSERT_EQ(r.code, 0);
