@@ -1,6 +1,7 @@
 # engine: the pipeline stages over plain data, and the command line (engine/cli).
 add_library(plinth_engine STATIC
   cache_entry.cpp
+  click_sets.cpp
   cluster_cache.cpp
   clusters.cpp
   datasets_path.cpp
@@ -18,10 +19,12 @@ add_library(plinth_engine STATIC
   reach.cpp
   reach_map_check.cpp
   reach_map_file.cpp
+  result_store.cpp
   render.cpp
   robot.cpp
   repair.cpp
   scene_export.cpp
+  sweep.cpp
   text_scanner.cpp
   validation.cpp
 )
@@ -30,7 +33,7 @@ target_compile_definitions(plinth_engine PRIVATE
                            PLINTH_DATASETS_DEFAULT="${PLINTH_DATASETS_DEFAULT}")
 target_link_libraries(plinth_engine
   PUBLIC plinth_kernels plinth_datasets nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp PkgConfig::URDFDOM TBB::tbb ${OpenCV_LIBS} plinth_warnings)
+  PRIVATE assimp::assimp PkgConfig::URDFDOM SQLite::SQLite3 TBB::tbb ${OpenCV_LIBS} plinth_warnings)
 
 add_executable(plinth cli/main.cpp cli/demo.cpp)
 target_link_libraries(plinth PRIVATE plinth_engine CLI11::CLI11 plinth_warnings)

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(plinth_tests
   datasets/generated/generated_models_test.cpp
   engine/cli/main_test.cpp
+  engine/click_sets_test.cpp
   engine/cluster_cache_test.cpp
   engine/clusters_test.cpp
   engine/model_test.cpp
@@ -21,6 +22,7 @@ add_executable(plinth_tests
   engine/repair_test.cpp
   engine/scene_export_test.cpp
   engine/shared_datasets_test.cpp
+  engine/sweep_test.cpp
   engine/validation_test.cpp
   kernels/arm_chain_test.cpp
   kernels/arm_kinematics_test.cpp
@@ -49,7 +51,7 @@ add_executable(plinth_tests
   kernels/polygon_triangulation_test.cpp
   kernels/weld_vertices_test.cpp
 )
-target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main TBB::tbb ${OpenCV_LIBS}
+target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main TBB::tbb SQLite::SQLite3 ${OpenCV_LIBS}
                       plinth_warnings)
 target_compile_definitions(plinth_tests PRIVATE
   PLINTH_BINARY="$<TARGET_FILE:plinth>"

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The clicks a sweep asks about on each environment: a grid over its upward surfaces, or points
+// sampled on them, or points given.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/placement.h"
+
+namespace plinth {
+
+/// How a sweep picks clicks on an environment.
+struct ClickSet {
+  enum class Kind { kGrid, kRandom, kPoints };
+  Kind kind = Kind::kRandom;
+  double spacing = 0.1;                 ///< grid: metres between grid lines, across gravity
+  int count = 16;                       ///< random: clicks per environment
+  uint64_t seed = 1;                    ///< random
+  std::vector<Eigen::Vector3d> points;  ///< points: the same clicks on every environment
+  double max_slope = 30.0 * 3.14159265358979323846 / 180.0;  ///< of a clicked face, radians
+};
+
+/// "grid:SPACING", "random:N[:SEED]" or "X,Y,Z[;X,Y,Z...]"; throws std::invalid_argument
+/// naming what is wrong.
+ClickSet parse_click_set(const std::string& text);
+
+/// The text parse_click_set reads back into `set` (its fingerprint in a store).
+std::string click_set_text(const ClickSet& set);
+
+/// The clicks of `set` on `env`, in a fixed order. grid: the grid lines of `spacing` across the
+/// environment's box seen along gravity (cells centred on the box), each line's ray down through
+/// the whole box, a click on every face it crosses that faces up within max_slope with at least
+/// 1 cm free above it (every level of a shelf, not a leg's top under its board); random:
+/// sample_clicks with the seed mixed with env_index.
+std::vector<Eigen::Vector3d> clicks_for(const PlacementModel& env, const ClickSet& set,
+                                        const Eigen::Vector3d& gravity_W, int env_index);
+
+}  // namespace plinth

@@ -1,0 +1,307 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/result_store.h"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "engine/error.h"
+
+namespace plinth {
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS sweep (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS models (
+  role TEXT NOT NULL, id INTEGER NOT NULL, source TEXT NOT NULL, triangles INTEGER,
+  clusters INTEGER, load_s REAL, cluster_s REAL, cache TEXT, repairs TEXT, error TEXT,
+  PRIMARY KEY (role, id));
+CREATE TABLE IF NOT EXISTS jobs (
+  id INTEGER PRIMARY KEY, object INTEGER NOT NULL, env INTEGER NOT NULL, click INTEGER NOT NULL,
+  click_x REAL, click_y REAL, click_z REAL, placements INTEGER,
+  kind TEXT, contact TEXT, object_cluster INTEGER, hull_facet INTEGER, env_cluster INTEGER,
+  x REAL, y REAL, z REAL, qx REAL, qy REAL, qz REAL, qw REAL,
+  margin REAL, clearance REAL, click_distance REAL, at_click INTEGER, yaw_deg REAL,
+  reach INTEGER,
+  rejected_convexity INTEGER, rejected_inclusion INTEGER, rejected_stability INTEGER,
+  rejected_reach INTEGER, rejected_collision INTEGER,
+  candidates INTEGER, evaluated INTEGER, time_s REAL, error TEXT);
+)sql";
+
+// a prepared statement, finalized on scope exit
+struct Statement {
+  sqlite3_stmt* s = nullptr;
+  Statement(sqlite3* db, const char* sql, const std::filesystem::path& path) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s, nullptr) != SQLITE_OK) {
+      throw InputError(path.string(),
+                       std::string("not a plinth result store: ") + sqlite3_errmsg(db));
+    }
+  }
+  ~Statement() { sqlite3_finalize(s); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+};
+
+// bind a real, NULL when it is not finite (JSON and SQL have no infinity)
+void bind_real(sqlite3_stmt* s, int k, double v) {
+  if (std::isfinite(v)) {
+    sqlite3_bind_double(s, k, v);
+  } else {
+    sqlite3_bind_null(s, k);
+  }
+}
+
+void bind_text(sqlite3_stmt* s, int k, const std::string& v) {
+  sqlite3_bind_text(s, k, v.c_str(), int(v.size()), SQLITE_TRANSIENT);
+}
+
+}  // namespace
+
+ResultStore::ResultStore(const std::filesystem::path& path) : path_(path) {
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError(path.string(), "cannot open the result store: " + why);
+  }
+  sqlite3_busy_timeout(db_, 10000);
+  try {
+    // WAL: a commit is one append, and a killed writer leaves every committed batch
+    exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+    exec(kSchema);
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+ResultStore::~ResultStore() { sqlite3_close(db_); }
+
+void ResultStore::exec(const std::string& sql) const {
+  char* message = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string why = message ? message : sqlite3_errmsg(db_);
+    sqlite3_free(message);
+    throw InputError(path_.string(), "result store: " + why);
+  }
+}
+
+void ResultStore::bind(const std::string& fingerprint, int64_t jobs) {
+  // the recorded sweep, if any
+  std::string stored;
+  {
+    Statement q(db_, "SELECT value FROM sweep WHERE key = 'fingerprint'", path_);
+    if (sqlite3_step(q.s) == SQLITE_ROW) {
+      stored = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
+    }
+  }
+  if (!stored.empty()) {
+    if (stored != fingerprint) {
+      throw InputError(path_.string(),
+                       "the result store holds another sweep (other models, clicks or options); "
+                       "use another --db file");
+    }
+    return;
+  }
+  // else this one
+  exec("BEGIN");
+  Statement put(db_, "INSERT INTO sweep (key, value) VALUES (?1, ?2)", path_);
+  for (const auto& [key, value] : {std::pair<std::string, std::string>{"fingerprint", fingerprint},
+                                   {"jobs", std::to_string(jobs)}}) {
+    sqlite3_reset(put.s);
+    bind_text(put.s, 1, key);
+    bind_text(put.s, 2, value);
+    if (sqlite3_step(put.s) != SQLITE_DONE) {
+      exec("ROLLBACK");
+      throw InputError(path_.string(), std::string("result store: ") + sqlite3_errmsg(db_));
+    }
+  }
+  exec("COMMIT");
+}
+
+std::vector<bool> ResultStore::done(int64_t jobs) const {
+  std::vector<bool> d(size_t(std::max<int64_t>(jobs, 0)), false);
+  Statement q(db_, "SELECT id FROM jobs", path_);
+  while (sqlite3_step(q.s) == SQLITE_ROW) {
+    const int64_t id = sqlite3_column_int64(q.s, 0);
+    if (id >= 0 && id < jobs) {
+      d[size_t(id)] = true;
+    }
+  }
+  return d;
+}
+
+int64_t ResultStore::job_count() const {
+  Statement q(db_, "SELECT COUNT(*) FROM jobs", path_);
+  return sqlite3_step(q.s) == SQLITE_ROW ? sqlite3_column_int64(q.s, 0) : 0;
+}
+
+void ResultStore::put_models(const std::vector<ModelRow>& models) {
+  exec("BEGIN");
+  Statement put(db_,
+                "INSERT OR REPLACE INTO models (id, role, source, triangles, clusters, load_s, "
+                "cluster_s, cache, repairs, error) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+                "?10)",
+                path_);
+  for (const ModelRow& m : models) {
+    sqlite3_reset(put.s);
+    sqlite3_bind_int(put.s, 1, m.id);
+    bind_text(put.s, 2, m.role);
+    bind_text(put.s, 3, m.source);
+    sqlite3_bind_int64(put.s, 4, m.triangles);
+    sqlite3_bind_int64(put.s, 5, m.clusters);
+    bind_real(put.s, 6, m.load_s);
+    bind_real(put.s, 7, m.cluster_s);
+    bind_text(put.s, 8, m.cache);
+    bind_text(put.s, 9, m.repairs);
+    if (m.error.empty()) {
+      sqlite3_bind_null(put.s, 10);
+    } else {
+      bind_text(put.s, 10, m.error);
+    }
+    if (sqlite3_step(put.s) != SQLITE_DONE) {
+      const std::string why = sqlite3_errmsg(db_);
+      exec("ROLLBACK");
+      throw InputError(path_.string(), "result store: " + why);
+    }
+  }
+  exec("COMMIT");
+}
+
+void ResultStore::put_jobs(const std::vector<JobRow>& jobs) {
+  exec("BEGIN");
+  Statement put(db_,
+                "INSERT OR IGNORE INTO jobs VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
+                "?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, "
+                "?28, ?29, ?30, ?31, ?32, ?33, ?34, ?35)",
+                path_);
+  for (const JobRow& j : jobs) {
+    sqlite3_stmt* s = put.s;
+    sqlite3_reset(s);
+    sqlite3_clear_bindings(s);
+    sqlite3_bind_int64(s, 1, j.id);
+    sqlite3_bind_int(s, 2, j.object);
+    sqlite3_bind_int(s, 3, j.env);
+    sqlite3_bind_int(s, 4, j.click);
+    bind_real(s, 5, j.p_WClick.x());
+    bind_real(s, 6, j.p_WClick.y());
+    bind_real(s, 7, j.p_WClick.z());
+    sqlite3_bind_int64(s, 8, j.placements);
+    // the best placement (NULLs without one)
+    if (j.has_best) {
+      const Placement& p = j.best;
+      const Eigen::Quaterniond q(p.X_WO.linear());
+      bind_text(s, 9, placement_kind_name(p.kind));
+      bind_text(s, 10, p.hull_facet >= 0 ? "hull_facet" : "cluster");
+      sqlite3_bind_int(s, 11, p.object_cluster);
+      sqlite3_bind_int(s, 12, p.hull_facet);
+      sqlite3_bind_int(s, 13, p.env_cluster);
+      const Eigen::Vector3d t = p.X_WO.translation();
+      const double values[] = {t.x(), t.y(), t.z(),    q.x(),       q.y(),
+                               q.z(), q.w(), p.margin, p.clearance, p.click_distance};
+      for (int k = 0; k < 10; ++k) {
+        bind_real(s, 14 + k, values[k]);
+      }
+      sqlite3_bind_int(s, 24, p.at_click ? 1 : 0);
+      bind_real(s, 25, p.yaw * 180.0 / M_PI);
+      if (p.q_reach.size() > 0) {
+        sqlite3_bind_int(s, 26, 1);
+      }
+    }
+    for (int t = 0; t < kPlacementTests; ++t) {
+      sqlite3_bind_int64(s, 27 + t, j.rejected[size_t(t)]);
+    }
+    sqlite3_bind_int64(s, 32, j.candidates);
+    sqlite3_bind_int64(s, 33, j.evaluated);
+    bind_real(s, 34, j.time_s);
+    if (!j.error.empty()) {
+      bind_text(s, 35, j.error);
+    }
+    if (sqlite3_step(s) != SQLITE_DONE) {
+      const std::string why = sqlite3_errmsg(db_);
+      exec("ROLLBACK");
+      throw InputError(path_.string(), "result store: " + why);
+    }
+  }
+  exec("COMMIT");
+}
+
+void export_store(const std::filesystem::path& path, const std::string& table, bool jsonl,
+                  std::ostream& out) {
+  if (table != "jobs" && table != "models") {
+    throw std::invalid_argument("a store has the tables jobs and models, not " + table);
+  }
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(path.string(), "no such result store");
+  }
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    throw InputError(path.string(), "cannot open the result store");
+  }
+  struct Closer {
+    sqlite3* db;
+    ~Closer() { sqlite3_close(db); }
+  } closer{db};
+  // (objects before environments, each by id)
+  const std::string sql =
+      "SELECT * FROM " + table + (table == "jobs" ? " ORDER BY id" : " ORDER BY role DESC, id");
+  Statement q(db, sql.c_str(), path);
+  const int columns = sqlite3_column_count(q.s);
+  // CSV: a header, then the rows, text quoted where it must be
+  const auto csv_text = [](const std::string& v) {
+    if (v.find_first_of(",\"\n\r") == std::string::npos) {
+      return v;
+    }
+    std::string quoted = "\"";
+    for (char c : v) {
+      quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+    }
+    return quoted + "\"";
+  };
+  if (!jsonl) {
+    for (int c = 0; c < columns; ++c) {
+      out << (c ? "," : "") << sqlite3_column_name(q.s, c);
+    }
+    out << "\n";
+  }
+  int rc;
+  while ((rc = sqlite3_step(q.s)) == SQLITE_ROW) {
+    nlohmann::json row = nlohmann::json::object();
+    for (int c = 0; c < columns; ++c) {
+      const int type = sqlite3_column_type(q.s, c);
+      const char* name = sqlite3_column_name(q.s, c);
+      if (jsonl) {
+        row[name] =
+            type == SQLITE_NULL      ? nlohmann::json()
+            : type == SQLITE_INTEGER ? nlohmann::json(sqlite3_column_int64(q.s, c))
+            : type == SQLITE_FLOAT
+                ? nlohmann::json(sqlite3_column_double(q.s, c))
+                : nlohmann::json(reinterpret_cast<const char*>(sqlite3_column_text(q.s, c)));
+        continue;
+      }
+      out << (c ? "," : "");
+      if (type == SQLITE_FLOAT) {
+        char number[32];
+        std::snprintf(number, sizeof number, "%.17g", sqlite3_column_double(q.s, c));
+        out << number;
+      } else if (type != SQLITE_NULL) {
+        out << csv_text(reinterpret_cast<const char*>(sqlite3_column_text(q.s, c)));
+      }
+    }
+    if (jsonl) {
+      out << row.dump() << "\n";
+    } else {
+      out << "\n";
+    }
+  }
+  if (rc != SQLITE_DONE) {
+    throw InputError(path.string(), std::string("result store: ") + sqlite3_errmsg(db));
+  }
+}
+
+}  // namespace plinth

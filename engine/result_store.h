@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// A sweep's results in SQLite (WAL, one transaction per batch): one row per job and one per
+// model. A store killed at any moment keeps every committed batch, so a rerun resumes.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "engine/placement.h"
+
+struct sqlite3;
+
+namespace plinth {
+
+/// A model of the sweep, as loaded.
+struct ModelRow {
+  int32_t id = 0;
+  std::string role;  ///< "object" or "env"
+  std::string source;
+  int64_t triangles = 0;
+  int64_t clusters = 0;
+  double load_s = 0;     ///< reading, repair and measurement
+  double cluster_s = 0;  ///< clustering (0 when the cache answered)
+  std::string cache;     ///< where the clusters came from: none, hit, stored, replaced
+  std::string repairs;   ///< the repair counts as JSON
+  std::string error;     ///< why it could not be loaded ("" when it was)
+};
+
+/// One job: an object placed at a click on an environment.
+struct JobRow {
+  int64_t id = 0;
+  int32_t object = 0, env = 0;
+  int32_t click = -1;  ///< index among the environment's clicks (-1: it has none)
+  Eigen::Vector3d p_WClick = Eigen::Vector3d::Zero();
+  int64_t placements = 0;  ///< feasible placements found (the first in rank order, or all)
+  bool has_best = false;
+  Placement best;
+  std::array<int64_t, kPlacementTests> rejected{};
+  int64_t candidates = 0, evaluated = 0;
+  double time_s = 0;  ///< the query's wall time
+  std::string error;  ///< why the job failed ("" when it ran)
+};
+
+/// The store of one sweep.
+class ResultStore {
+ public:
+  /// Open (or create) the store at `path` in WAL mode. Throws InputError naming the file when it
+  /// cannot be opened or is not a plinth store.
+  explicit ResultStore(const std::filesystem::path& path);
+  ~ResultStore();
+  ResultStore(const ResultStore&) = delete;
+  ResultStore& operator=(const ResultStore&) = delete;
+
+  /// Tie the store to one sweep: the first call records `fingerprint` and the job count; later
+  /// ones (a resume) throw InputError naming the file when the store holds another sweep.
+  void bind(const std::string& fingerprint, int64_t jobs);
+  /// Which of jobs 0 .. jobs-1 are committed.
+  std::vector<bool> done(int64_t jobs) const;
+  /// Record the models (replacing earlier rows of the same role and id), in one transaction.
+  void put_models(const std::vector<ModelRow>& models);
+  /// Record a batch of jobs in one transaction; a job already there is left as it was.
+  void put_jobs(const std::vector<JobRow>& jobs);
+  /// Number of job rows.
+  int64_t job_count() const;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  void exec(const std::string& sql) const;
+  std::filesystem::path path_;
+  sqlite3* db_ = nullptr;
+};
+
+/// Write a table of the store at `path` (`jobs` or `models`) to `out`, ordered by id (models:
+/// the objects', then the environments'), as CSV
+/// (a header line of column names, RFC 4180 quoting) or JSON Lines (one object per row, NULL
+/// as null). Throws InputError naming the file when it is not a plinth store.
+void export_store(const std::filesystem::path& path, const std::string& table, bool jsonl,
+                  std::ostream& out);
+
+}  // namespace plinth

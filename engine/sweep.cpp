@@ -1,0 +1,280 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/sweep.h"
+
+#include <glob.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "engine/cache_entry.h"
+#include "engine/error.h"
+#include "engine/file_bytes.h"
+#include "engine/model_summary.h"
+
+namespace plinth {
+namespace {
+
+constexpr const char* kModelExtensions[] = {".off",  ".ply", ".obj", ".stl", ".glb",
+                                            ".gltf", ".dae", ".fbx", ".3ds"};
+
+bool is_model_file(const std::filesystem::path& p) {
+  const std::string e = lower_extension(p.string());
+  return std::find(std::begin(kModelExtensions), std::end(kModelExtensions), e) !=
+         std::end(kModelExtensions);
+}
+
+// a folder's model files, recursively, sorted
+std::vector<std::string> folder_models(const std::string& folder) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(folder, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_regular_file() && is_model_file(it->path())) {
+      found.push_back(it->path().string());
+    }
+  }
+  if (ec) {
+    throw InputError(folder, "cannot list the folder: " + ec.message());
+  }
+  if (found.empty()) {
+    throw InputError(folder, "holds no model files");
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+// what a job is: an object, an environment, a click of it
+struct JobRef {
+  int32_t object, env, click;
+};
+
+// the fingerprint of a sweep: its models' sources and meshes, its clicks and options
+std::string fingerprint(const SweepSpec& spec,
+                        const std::vector<std::unique_ptr<PlacementModel>>& models,
+                        const std::vector<std::vector<Eigen::Vector3d>>& clicks) {
+  Fnv f;
+  const auto add_text = [&](const std::string& s) {
+    f.add(uint64_t(s.size()));
+    f.add(s.data(), s.size());
+  };
+  add_text("plinth sweep 1");
+  for (const auto* list : {&spec.objects, &spec.envs}) {
+    f.add(uint64_t(list->size()));
+    for (const std::string& s : *list) {
+      add_text(s);
+    }
+  }
+  for (const auto& m : models) {
+    if (!m) {
+      f.add(uint8_t(0));
+      continue;
+    }
+    const Mesh& mesh = m->model().mesh;
+    f.add(uint64_t(mesh.V.rows()));
+    f.add(mesh.V.data(), size_t(mesh.V.size()) * sizeof(double));
+    f.add(mesh.F.data(), size_t(mesh.F.size()) * sizeof(int32_t));
+  }
+  add_text(click_set_text(spec.clicks));
+  for (const auto& list : clicks) {
+    f.add(uint64_t(list.size()));
+    for (const Eigen::Vector3d& p : list) {
+      f.add(p.data(), 3 * sizeof(double));
+    }
+  }
+  const PlacementOptions& o = spec.place;
+  for (double v : {o.gravity_W.x(), o.gravity_W.y(), o.gravity_W.z(), o.click_radius,
+                   o.click_tolerance, o.friction, o.lift_margin, o.inclusion_tolerance,
+                   o.min_margin, o.min_tip_angle, o.max_settle_tilt, o.contact_tolerance}) {
+    f.add(v);
+  }
+  for (int v :
+       {o.yaw_steps, int(o.all), int(o.full_support), int(o.clearance), int(o.reach.has_value())}) {
+    f.add(v);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
+}
+
+// run one job
+JobRow run_job(int64_t id, const JobRef& ref, const SweepSpec& spec,
+               const std::vector<std::unique_ptr<PlacementModel>>& models,
+               const std::vector<ModelRow>& rows,
+               const std::vector<std::vector<Eigen::Vector3d>>& clicks) {
+  JobRow row;
+  row.id = id;
+  row.object = ref.object;
+  row.env = ref.env;
+  row.click = ref.click;
+  const size_t o = size_t(ref.object), e = spec.objects.size() + size_t(ref.env);
+  if (ref.click >= 0) {
+    row.p_WClick = clicks[size_t(ref.env)][size_t(ref.click)];
+  }
+  // a model that failed, or an environment without clicks, fails the job
+  if (!models[o]) {
+    row.error = "the object did not load: " + rows[o].error;
+    return row;
+  }
+  if (!models[e]) {
+    row.error = "the environment did not load: " + rows[e].error;
+    return row;
+  }
+  if (ref.click < 0) {
+    row.error = "the environment has no clicks: no face faces up within the maximum slope";
+    return row;
+  }
+  try {
+    const PlacementResult r = place(*models[o], *models[e], row.p_WClick, spec.place);
+    row.placements = int64_t(r.placements.size());
+    row.has_best = !r.placements.empty();
+    if (row.has_best) {
+      row.best = r.placements.front();
+    }
+    row.rejected = r.rejected;
+    row.candidates = r.candidates;
+    row.evaluated = r.evaluated;
+    row.time_s = r.time_s;
+  } catch (const std::exception& error) {
+    row.error = error.what();
+  }
+  return row;
+}
+
+}  // namespace
+
+std::vector<std::string> expand_model_paths(const std::vector<std::string>& paths,
+                                            bool folders_are_scenes) {
+  std::vector<std::string> out;
+  const auto add = [&](const std::string& p) {
+    if (!folders_are_scenes && std::filesystem::is_directory(p)) {
+      for (std::string& f : folder_models(p)) {
+        out.push_back(std::move(f));
+      }
+    } else {
+      out.push_back(p);
+    }
+  };
+  for (const std::string& p : paths) {
+    if (p.rfind("gen:", 0) == 0 || p.find_first_of("*?[") == std::string::npos) {
+      add(p);
+      continue;
+    }
+    // a glob: its matches, sorted
+    glob_t g{};
+    const int rc = ::glob(p.c_str(), 0, nullptr, &g);
+    std::vector<std::string> matches(g.gl_pathv, g.gl_pathv + (rc == 0 ? g.gl_pathc : 0));
+    globfree(&g);
+    if (matches.empty()) {
+      throw InputError(p, "the pattern matches no file");
+    }
+    for (const std::string& m : matches) {
+      add(m);
+    }
+  }
+  return out;
+}
+
+SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
+                       const std::function<void(const SweepProgress&)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (spec.batch < 1) {
+    throw std::invalid_argument("a sweep's batch must hold at least one job");
+  }
+  SweepSummary summary;
+
+  // the models, each loaded and clustered once; a failure is its row's error
+  const size_t n_objects = spec.objects.size(), n = n_objects + spec.envs.size();
+  std::vector<std::unique_ptr<PlacementModel>> models(n);
+  std::vector<ModelRow> rows(n);
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    ModelRow& row = rows[i];
+    const bool object = i < n_objects;
+    row.id = int32_t(object ? i : i - n_objects);
+    row.role = object ? "object" : "env";
+    row.source = object ? spec.objects[i] : spec.envs[i - n_objects];
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      models[i] = load_placement_model(row.source, object ? spec.object_load : spec.env_load,
+                                       spec.cache_dir);
+      const PlacementModel& m = *models[i];
+      row.triangles = m.model().mesh.F.rows();
+      row.clusters = int64_t(m.clusters().clusters.size());
+      row.cluster_s = m.clusters().time_s;
+      row.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() -
+                   row.cluster_s;
+      row.cache = cache_result_name(m.clusters().cache);
+      row.repairs = model_json(m.model())["repairs"].dump();
+    } catch (const std::exception& error) {
+      models[i].reset();
+      row.error = error.what();
+    }
+  });
+  summary.models = int64_t(n);
+  for (const ModelRow& row : rows) {
+    summary.failed_models += row.error.empty() ? 0 : 1;
+  }
+
+  // the clicks of each environment, and the jobs in their fixed order
+  std::vector<std::vector<Eigen::Vector3d>> clicks(spec.envs.size());
+  tbb::parallel_for(size_t(0), spec.envs.size(), [&](size_t e) {
+    if (models[n_objects + e]) {
+      clicks[e] = clicks_for(*models[n_objects + e], spec.clicks, spec.place.gravity_W, int(e));
+    }
+  });
+  std::vector<JobRef> jobs;
+  for (size_t e = 0; e < spec.envs.size(); ++e) {
+    const int32_t n_clicks = std::max<int32_t>(1, int32_t(clicks[e].size()));
+    for (int32_t c = 0; c < n_clicks; ++c) {
+      for (size_t o = 0; o < n_objects; ++o) {
+        jobs.push_back({int32_t(o), int32_t(e), clicks[e].empty() ? -1 : c});
+      }
+    }
+  }
+  summary.jobs = int64_t(jobs.size());
+
+  // the store: this sweep's, with what earlier runs committed
+  store.bind(fingerprint(spec, models, clicks), summary.jobs);
+  store.put_models(rows);
+  const std::vector<bool> done = store.done(summary.jobs);
+  std::vector<int64_t> pending;
+  for (int64_t id = 0; id < summary.jobs; ++id) {
+    if (!done[size_t(id)]) {
+      pending.push_back(id);
+    }
+  }
+  summary.skipped = summary.jobs - int64_t(pending.size());
+  SweepProgress at{summary.skipped, summary.jobs, summary.skipped, elapsed()};
+  if (progress) {
+    progress(at);
+  }
+
+  // the rest, batch by batch: run in parallel, committed in one transaction
+  for (size_t first = 0; first < pending.size(); first += size_t(spec.batch)) {
+    const size_t count = std::min(size_t(spec.batch), pending.size() - first);
+    std::vector<JobRow> batch(count);
+    tbb::parallel_for(size_t(0), count, [&](size_t k) {
+      const int64_t id = pending[first + k];
+      batch[k] = run_job(id, jobs[size_t(id)], spec, models, rows, clicks);
+    });
+    store.put_jobs(batch);
+    for (const JobRow& row : batch) {
+      summary.failed += row.error.empty() ? 0 : 1;
+      summary.found += row.has_best ? 1 : 0;
+    }
+    summary.ran += int64_t(count);
+    at.done += int64_t(count);
+    at.elapsed_s = elapsed();
+    if (progress) {
+      progress(at);
+    }
+  }
+  summary.time_s = elapsed();
+  return summary;
+}
+
+}  // namespace plinth

@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Batch sweeps: every object placed at every click of every environment, on the TBB pool in
+// batches, each batch committed to the result store, so a killed sweep resumes where it stopped
+// and one bad model fails only its own jobs.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/click_sets.h"
+#include "engine/model.h"
+#include "engine/placement.h"
+#include "engine/result_store.h"
+
+namespace plinth {
+
+/// What a sweep runs.
+struct SweepSpec {
+  std::vector<std::string> objects, envs;  ///< model sources (files, folders as scenes, gen:)
+  ClickSet clicks;
+  LoadOptions object_load, env_load;
+  PlacementOptions place;
+  std::filesystem::path cache_dir;  ///< clusters; empty: none
+  int batch = 64;                   ///< jobs per committed transaction
+};
+
+/// Where a sweep is, for progress reports.
+struct SweepProgress {
+  int64_t done = 0;     ///< jobs in the store
+  int64_t total = 0;    ///< jobs of the sweep
+  int64_t skipped = 0;  ///< of done: committed by an earlier run
+  double elapsed_s = 0;
+};
+
+/// What a sweep did.
+struct SweepSummary {
+  int64_t jobs = 0, skipped = 0, ran = 0, failed = 0, found = 0;
+  int64_t models = 0, failed_models = 0;
+  double time_s = 0;
+};
+
+/// The expansion of sweep paths: a folder of objects becomes its model files (recursively,
+/// sorted: the PSB's db/N/mN/mN.off layout or a flat folder); a glob (`*`, `?`, `[`) its sorted
+/// matches; anything else stays as it is (a file, a gen: model, or a folder meant as one scene
+/// when `folders_are_scenes`). Throws InputError naming a glob that matches nothing.
+std::vector<std::string> expand_model_paths(const std::vector<std::string>& paths,
+                                            bool folders_are_scenes);
+
+/// Run `spec` into `store`: models loaded and clustered once each (in parallel; a model that
+/// fails is a models row with its error, and each of its jobs a row with it), the jobs (for each
+/// environment, each of its clicks, each object) numbered in that order, those the store lacks
+/// run in batches on the TBB pool and committed batch by batch. The rows do not depend on the
+/// thread count (times aside). `progress` is called after each batch.
+SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
+                       const std::function<void(const SweepProgress&)>& progress = {});
+
+}  // namespace plinth

@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/click_sets.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace plinth {
+namespace {
+
+TEST(ClickSets, ParsesGridsRandomSetsAndPointsAndNamesWhatIsWrong) {
+  const ClickSet grid = parse_click_set("grid:0.05");
+  EXPECT_EQ(grid.kind, ClickSet::Kind::kGrid);
+  EXPECT_EQ(grid.spacing, 0.05);
+  const ClickSet random = parse_click_set("random:12:7");
+  EXPECT_EQ(random.kind, ClickSet::Kind::kRandom);
+  EXPECT_EQ(random.count, 12);
+  EXPECT_EQ(random.seed, 7u);
+  EXPECT_EQ(parse_click_set("random:3").seed, 1u);
+  const ClickSet points = parse_click_set("0,0,0.75;0.1,0.2,0.75");
+  ASSERT_EQ(points.points.size(), 2u);
+  EXPECT_EQ(points.points[1], Eigen::Vector3d(0.1, 0.2, 0.75));
+  // the text round-trips
+  EXPECT_EQ(click_set_text(parse_click_set(
+                click_set_text(random).substr(0, click_set_text(random).find(' ')))),
+            click_set_text(random));
+  for (const char* bad :
+       {"grid:x", "grid:0", "random:0", "random:2.5", "random:3:-1", "1,2", "grid", "1,2,nan"}) {
+    EXPECT_THROW(parse_click_set(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(ClickSets, AGridClicksEveryShelfLevelAndNothingUnderABoard) {
+  const auto shelf = load_placement_model("gen:shelf");
+  ClickSet set = parse_click_set("grid:0.05");
+  const std::vector<Eigen::Vector3d> clicks = clicks_for(*shelf, set, Eigen::Vector3d(0, 0, -1), 0);
+  ASSERT_FALSE(clicks.empty());
+  // every click is on the surface, on a face that faces up, with room above it
+  std::set<long> levels;
+  for (const Eigen::Vector3d& p : clicks) {
+    const RayScene::Closest c = shelf->rays().closest_point(p, 1e-3);
+    ASSERT_GE(c.face, 0);
+    EXPECT_LT(c.distance, 1e-6);
+    EXPECT_LT(shelf->rays().intersect(p + Eigen::Vector3d(0, 0, 1e-4), {0, 0, 1}, 0.01).face, 0)
+        << p.transpose();
+    levels.insert(std::lround(p.z() * 1000));
+  }
+  // more than one level: the shelf's boards and its top
+  EXPECT_GE(levels.size(), 3u);
+  // the same clicks again
+  EXPECT_EQ(clicks_for(*shelf, set, Eigen::Vector3d(0, 0, -1), 0), clicks);
+  // a random set: its count, on upward faces, seeded per environment
+  set = parse_click_set("random:20:3");
+  const auto a = clicks_for(*shelf, set, Eigen::Vector3d(0, 0, -1), 0);
+  const auto b = clicks_for(*shelf, set, Eigen::Vector3d(0, 0, -1), 1);
+  EXPECT_EQ(a.size(), 20u);
+  EXPECT_NE(a, b);
+}
+
+}  // namespace
+}  // namespace plinth

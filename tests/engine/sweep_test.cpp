@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "engine/sweep.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <tbb/global_control.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/error.h"
+#include "tests/test_files.h"
+
+namespace plinth {
+namespace {
+
+namespace fs = std::filesystem;
+
+// three objects (one that is not there) on a table and a shelf, a grid of clicks
+SweepSpec small_sweep() {
+  SweepSpec spec;
+  spec.objects = {"gen:cube", "gen:mug", (test::temp_dir() / "missing.off").string()};
+  spec.envs = {"gen:table", "gen:shelf"};
+  spec.clicks = parse_click_set("grid:0.25");
+  spec.place.clearance = false;
+  spec.batch = 8;
+  return spec;
+}
+
+// a table of a store as JSON rows without the columns that are times
+std::vector<nlohmann::json> rows_without_times(const fs::path& db, const std::string& table) {
+  std::ostringstream out;
+  export_store(db, table, true, out);
+  std::vector<nlohmann::json> rows;
+  std::istringstream in(out.str());
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json row = nlohmann::json::parse(line);
+    for (const char* time : {"time_s", "load_s", "cluster_s", "cache"}) {
+      row.erase(time);
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// run `spec` into a fresh store at `db`
+SweepSummary run_into(const SweepSpec& spec, const fs::path& db) {
+  ResultStore store(db);
+  return run_sweep(spec, store);
+}
+
+TEST(Sweep, EveryJobIsOneRowAndABadModelFailsOnlyItsOwnJobs) {
+  const fs::path db = test::temp_dir() / "sweep.db";
+  std::vector<SweepProgress> seen;
+  ResultStore store(db);
+  const SweepSummary s =
+      run_sweep(small_sweep(), store, [&](const SweepProgress& p) { seen.push_back(p); });
+  EXPECT_EQ(store.job_count(), s.jobs);
+  EXPECT_EQ(s.ran, s.jobs);
+  EXPECT_EQ(s.models, 5);
+  EXPECT_EQ(s.failed_models, 1);
+  // a third of the jobs are the missing object's, failed with its error
+  EXPECT_EQ(s.jobs % 3, 0);
+  EXPECT_EQ(s.failed, s.jobs / 3);
+  EXPECT_GT(s.found, 0);
+  const auto jobs = rows_without_times(db, "jobs");
+  ASSERT_EQ(int64_t(jobs.size()), s.jobs);
+  for (const nlohmann::json& j : jobs) {
+    if (j["object"] == 2) {
+      EXPECT_NE(j["error"].get<std::string>().find("missing.off"), std::string::npos);
+      EXPECT_TRUE(j["x"].is_null());
+    } else {
+      EXPECT_TRUE(j["error"].is_null()) << j.dump();
+      EXPECT_EQ(j["placements"].get<int>() > 0, !j["x"].is_null());
+    }
+  }
+  const auto models = rows_without_times(db, "models");
+  ASSERT_EQ(models.size(), 5u);
+  EXPECT_EQ(models[0]["role"], "object");
+  EXPECT_EQ(models[3]["role"], "env");
+  EXPECT_TRUE(models[2]["error"].is_string());
+  // progress: from nothing to everything, batch by batch
+  ASSERT_GE(seen.size(), 2u);
+  EXPECT_EQ(seen.front().done, 0);
+  EXPECT_EQ(seen.back().done, s.jobs);
+}
+
+TEST(Sweep, OneAndTwoThreadsGiveTheSameStore) {
+  std::vector<nlohmann::json> rows[2];
+  for (int threads : {1, 2}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    const fs::path db = test::temp_dir() / ("threads" + std::to_string(threads) + ".db");
+    run_into(small_sweep(), db);
+    rows[threads - 1] = rows_without_times(db, "jobs");
+  }
+  EXPECT_EQ(rows[0], rows[1]);
+}
+
+TEST(Sweep, ARerunResumesAndComputesOnlyWhatIsMissing) {
+  const fs::path db = test::temp_dir() / "resume.db";
+  const SweepSummary first = run_into(small_sweep(), db);
+  const auto complete = rows_without_times(db, "jobs");
+  // everything there: nothing runs
+  const SweepSummary again = run_into(small_sweep(), db);
+  EXPECT_EQ(again.ran, 0);
+  EXPECT_EQ(again.skipped, first.jobs);
+  // a third of the rows gone (as if never committed): only those run, and the store is whole
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(db.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, "DELETE FROM jobs WHERE id % 3 = 1", nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  const SweepSummary resumed = run_into(small_sweep(), db);
+  EXPECT_EQ(resumed.ran, first.jobs / 3);
+  EXPECT_EQ(rows_without_times(db, "jobs"), complete);
+}
+
+TEST(Sweep, AStoreOfAnotherSweepIsAnErrorNamingIt) {
+  const fs::path db = test::temp_dir() / "other.db";
+  run_into(small_sweep(), db);
+  SweepSpec other = small_sweep();
+  other.clicks = parse_click_set("grid:0.3");
+  try {
+    run_into(other, db);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), db.string());
+    EXPECT_NE(std::string(e.what()).find("another sweep"), std::string::npos);
+  }
+  // and a file that is not a store
+  const fs::path text = test::temp_dir() / "not.db";
+  std::ofstream(text) << "this is not SQLite\n";
+  EXPECT_THROW(ResultStore{text}, InputError);
+}
+
+TEST(Sweep, PathsExpandFoldersRecursivelyAndGlobsSorted) {
+  const fs::path root = test::temp_dir() / "psb";
+  fs::create_directories(root / "db" / "1" / "m101");
+  fs::create_directories(root / "db" / "0" / "m3");
+  for (const fs::path& p :
+       {root / "db" / "1" / "m101" / "m101.off", root / "db" / "0" / "m3" / "m3.off",
+        root / "db" / "0" / "m3" / "m3.cla"}) {
+    std::ofstream(p) << "OFF\n";
+  }
+  const auto objects = expand_model_paths({root.string()}, false);
+  ASSERT_EQ(objects.size(), 2u);  // the .cla is no model
+  EXPECT_NE(objects[0].find("m3.off"), std::string::npos);
+  // a folder of environments is one scene; a glob its matches; gen: as it is
+  EXPECT_EQ(expand_model_paths({root.string()}, true), std::vector<std::string>{root.string()});
+  EXPECT_EQ(
+      expand_model_paths({(root / "db" / "*" / "*" / "*.off").string(), "gen:cube"}, false).size(),
+      3u);
+  EXPECT_THROW(expand_model_paths({(root / "*.none").string()}, false), InputError);
+  // a folder without models is an error naming it; a missing file is left to fail its jobs
+  fs::create_directories(root / "empty");
+  EXPECT_THROW(expand_model_paths({(root / "empty").string()}, false), InputError);
+  EXPECT_EQ(expand_model_paths({(root / "gone.off").string()}, false).size(), 1u);
+}
+
+}  // namespace
+}  // namespace plinth
