@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // plinth's command line: parses, calls the engine, prints. Exit codes: 0 success, 2 bad input
 // (a file or an argument), 1 an internal failure.
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <array>
@@ -11,6 +13,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <sstream>
 #include <string>
 
 #include "datasets/generated/generated_models.h"
@@ -28,8 +32,10 @@
 #include "engine/reach_map_check.h"
 #include "engine/reach_map_file.h"
 #include "engine/render.h"
+#include "engine/result_store.h"
 #include "engine/robot.h"
 #include "engine/scene_export.h"
+#include "engine/sweep.h"
 #include "engine/validation.h"
 
 namespace {
@@ -168,6 +174,42 @@ int run_reach_map(const plinth::ReachMapSource& source, const std::string& inspe
   if (!json_path.empty()) {
     plinth::write_file_atomically(json_path, j.dump(2) + "\n");
   }
+  return 0;
+}
+
+// plinth sweep: run it with progress on standard error (a live line on a terminal, a line
+// every 10 s otherwise), then a summary
+int run_sweep_command(const plinth::SweepSpec& spec, const std::string& db, int threads) {
+  std::optional<tbb::global_control> limit;
+  if (threads > 0) {
+    limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  }
+  plinth::ResultStore store(db);
+  const bool tty = isatty(fileno(stderr)) != 0;
+  double last_line = -1e9;
+  const auto progress = [&](const plinth::SweepProgress& p) {
+    const bool end = p.done == p.total;
+    if (!tty && !end && p.elapsed_s - last_line < 10) {
+      return;
+    }
+    last_line = p.elapsed_s;
+    const double rate = double(p.done - p.skipped) / std::max(p.elapsed_s, 1e-9);
+    const double eta = rate > 0 ? double(p.total - p.done) / rate : 0;
+    std::fprintf(stderr, "%s%lld/%lld jobs, %.1f jobs/s, ETA %.0f s%s", tty ? "\r" : "",
+                 static_cast<long long>(p.done), static_cast<long long>(p.total), rate, eta,
+                 tty && !end ? "   " : "\n");
+    std::fflush(stderr);
+  };
+  const plinth::SweepSummary s = plinth::run_sweep(spec, store, progress);
+  std::printf("sweep        %lld jobs (%zu objects x %zu environments x their clicks) in %s\n",
+              static_cast<long long>(s.jobs), spec.objects.size(), spec.envs.size(), db.c_str());
+  std::printf("ran          %lld (%lld committed before), %lld with a placement, %lld failed\n",
+              static_cast<long long>(s.ran), static_cast<long long>(s.skipped),
+              static_cast<long long>(s.found), static_cast<long long>(s.failed));
+  std::printf("models       %lld, %lld failed to load\n", static_cast<long long>(s.models),
+              static_cast<long long>(s.failed_models));
+  std::printf("time         %.2f s, %.1f jobs/s\n", s.time_s,
+              double(s.ran) / std::max(s.time_s, 1e-9));
   return 0;
 }
 
@@ -457,6 +499,66 @@ int main(int argc, char** argv) {
                             "Keep built maps in this folder (default: $PLINTH_CACHE)");
   (void)map_inspect_opt;
 
+  // plinth sweep
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep",
+      "Place every object at every click of every environment and keep the results in an SQLite "
+      "store; rerun the same command to resume a sweep that was stopped");
+  plinth::SweepSpec sweep;
+  std::vector<std::string> sweep_objects, sweep_envs;
+  std::string sweep_clicks = "random:16", sweep_db;
+  int sweep_threads = 0;
+  sweep_cmd
+      ->add_option("--objects", sweep_objects,
+                   "Objects: model files, folders of them (searched recursively: a flat "
+                   "folder or the PSB's db/N/mN/mN.off), globs or gen:NAME")
+      ->required();
+  sweep_cmd
+      ->add_option("--envs", sweep_envs,
+                   "Environments: model files, folders as scenes of parts, globs or gen:NAME")
+      ->required();
+  sweep_cmd
+      ->add_option("--clicks", sweep_clicks,
+                   "grid:SPACING (a grid across gravity, a click on each upward surface under "
+                   "each grid point), random:N[:SEED] (N on upward faces, area-weighted) or "
+                   "X,Y,Z[;X,Y,Z...]")
+      ->capture_default_str();
+  sweep_cmd->add_option("--db", sweep_db, "The SQLite result store (created, or resumed)")
+      ->required();
+  sweep_cmd->add_option("--threads", sweep_threads, "Worker threads (default: every core)")
+      ->check(CLI::Range(1, 1024));
+  sweep_cmd->add_option("--batch", sweep.batch, "Jobs per committed transaction")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  sweep_cmd->add_option("--yaw-steps", sweep.place.yaw_steps, "Turns about the contact normal")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sweep_cmd->add_flag("--all", sweep.place.all,
+                      "Test every candidate (the store keeps the best and the count)");
+  sweep_cmd->add_flag("--no-clearance{false}", sweep.place.clearance,
+                      "Skip the clearance distance (the costliest step of a job)");
+  add_object_env_options(sweep_cmd, sweep.object_load, sweep.env_load, cache_dir, "objects' ",
+                         "environments' ");
+  double sweep_longest_side = 0;
+  sweep_cmd
+      ->add_option("--longest-side", sweep_longest_side,
+                   "Scale each object to this longest side, metres (as --object-longest-side)")
+      ->check(CLI::PositiveNumber);
+
+  // plinth export
+  auto* export_cmd =
+      app.add_subcommand("export", "Write a sweep's result store as CSV or JSON Lines");
+  std::string export_db, export_table = "jobs", export_out;
+  bool export_csv = false, export_jsonl = false;
+  export_cmd->add_option("DB", export_db, "The SQLite result store")->required();
+  auto* csv_flag = export_cmd->add_flag("--csv", export_csv, "CSV with a header line");
+  export_cmd->add_flag("--jsonl", export_jsonl, "JSON Lines: one object per row")
+      ->excludes(csv_flag);
+  export_cmd->add_option("--table", export_table, "jobs or models")
+      ->check(CLI::IsMember({"jobs", "models"}))
+      ->capture_default_str();
+  export_cmd->add_option("--out", export_out, "Write to this file (default: standard output)");
+
   // plinth models
   auto* models = app.add_subcommand("models", "List the generated models and their parameters");
 
@@ -654,6 +756,31 @@ int main(int argc, char** argv) {
             validate_json, plinth::validation_json(objects, envs, report).dump(1) + "\n");
       }
       std::cout << plinth::validation_text(objects, envs, report, max_failures);
+      return 0;
+    }
+    if (sweep_cmd->parsed()) {
+      // the objects' load options: the shared ones, their own scale
+      plinth::LoadOptions o = sweep.env_load;
+      o.scale = sweep.object_load.scale;
+      o.longest_side = sweep_longest_side > 0 ? sweep_longest_side : sweep.object_load.longest_side;
+      sweep.object_load = o;
+      sweep.objects = plinth::expand_model_paths(sweep_objects, false);
+      sweep.envs = plinth::expand_model_paths(sweep_envs, true);
+      sweep.clicks = plinth::parse_click_set(sweep_clicks);
+      sweep.cache_dir = cache_dir;
+      return run_sweep_command(sweep, sweep_db, sweep_threads);
+    }
+    if (export_cmd->parsed()) {
+      if (!export_csv && !export_jsonl) {
+        throw std::invalid_argument("export needs --csv or --jsonl");
+      }
+      std::ostringstream out;
+      plinth::export_store(export_db, export_table, export_jsonl, out);
+      if (export_out.empty()) {
+        std::cout << out.str();
+      } else {
+        plinth::write_file_atomically(export_out, out.str());
+      }
       return 0;
     }
     if (reach_map_cmd->parsed()) {

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -368,6 +370,70 @@ TEST(Cli, ReachMapBuildsInspectsChecksAndAnswersPlace) {
   const CliRun nothing = plinth("reach-map");
   EXPECT_EQ(nothing.code, 2);
   EXPECT_THAT(nothing.err, HasSubstr("--robot URDF"));
+}
+
+// a sweep killed with SIGKILL at pseudo-random moments, rerun each time, ends with the store
+// of an uninterrupted run: every job once, nothing lost
+TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
+  const std::string args =
+      "sweep --objects gen:cube gen:mug gen:box --envs gen:table gen:shelf --clicks grid:0.1 "
+      "--no-clearance --batch 4 --threads 2 --db ";
+  const std::string whole = (test::temp_dir() / "whole.db").string();
+  const CliRun uninterrupted = plinth(args + whole);
+  ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.err;
+  const std::string killed = (test::temp_dir() / "killed.db").string();
+  uint64_t state = 12345;
+  int kills = 0, code = -1;
+  for (int run = 0; run < 12 && code != 0; ++run) {
+    // kill after 0.2 to 1.2 s (the whole sweep takes a few seconds)
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    const double after = 0.2 + double(state >> 40) / double(1ull << 24);
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%.2f", after);
+    const CliRun r = [&] {
+      const std::string err_file = (test::temp_dir() / "stderr.txt").string();
+      CliRun out;
+      const int status =
+          std::system(("timeout -s KILL " + std::string(limit) + " " + PLINTH_BINARY + " " + args +
+                       killed + " >/dev/null 2>" + err_file)
+                          .c_str());
+      out.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      return out;
+    }();
+    code = r.code;
+    kills += code == 137 ? 1 : 0;  // timeout's exit for a KILLed child
+    ASSERT_TRUE(code == 0 || code == 137) << "exit " << code;
+  }
+  EXPECT_GE(kills, 2);
+  const CliRun finished = plinth(args + killed);
+  ASSERT_EQ(finished.code, 0) << finished.err;
+  // the same rows, times aside
+  const auto rows = [&](const std::string& db) {
+    const CliRun r = plinth("export " + db + " --jsonl");
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::vector<nlohmann::json> out;
+    std::istringstream in(r.out);
+    for (std::string line; std::getline(in, line);) {
+      nlohmann::json j = nlohmann::json::parse(line);
+      j.erase("time_s");
+      out.push_back(j);
+    }
+    return out;
+  };
+  const auto a = rows(whole), b = rows(killed);
+  EXPECT_GT(a.size(), 100u);
+  EXPECT_EQ(a, b);
+  // CSV export: a header and a line per job
+  const CliRun csv = plinth("export " + killed + " --csv");
+  EXPECT_EQ(size_t(std::count(csv.out.begin(), csv.out.end(), '\n')), a.size() + 1);
+  EXPECT_THAT(csv.out, HasSubstr("id,object,env,click,"));
+  // bad input: not a store, no format
+  const CliRun missing = plinth("export " + (test::temp_dir() / "none.db").string() + " --csv");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("none.db"));
+  EXPECT_EQ(plinth("export " + killed).code, 2);
+  EXPECT_EQ(plinth("sweep --objects gen:cube --envs gen:table --clicks grid:x --db " + killed).code,
+            2);
 }
 
 TEST(Cli, ModelsListsEveryGenerator) {
