@@ -97,8 +97,7 @@ MatX3i convex_hull_3d(const MatX3d& P) {
   add_face(i1, i2, i3);
 
   // insert the other points in a fixed pseudo-random order (no worst case from sorted input):
-  // remove the faces a point sees, close the hole from its horizon; drop dead faces from the
-  // list whenever they outnumber the live ones
+  // remove the faces a point sees, close the hole from its horizon
   std::vector<int32_t> order;
   order.reserve(size_t(n));
   for (int32_t i = 0; i < n; ++i) {
@@ -111,38 +110,54 @@ MatX3i convex_hull_3d(const MatX3d& P) {
     state = state * 6364136223846793005ull + 1442695040888963407ull;
     std::swap(order[k - 1], order[size_t((state >> 33) % k)]);
   }
-  std::vector<int32_t> visible;
-  std::vector<std::pair<int32_t, int32_t>> horizon;
-  size_t alive = faces.size();
+  // each point waits on one face it sees (its conflict); a point no face sees is inside for good
+  const auto sees = [&](int32_t f, const Eigen::Vector3d& q) {
+    return faces[size_t(f)].alive && faces[size_t(f)].n.dot(q) - faces[size_t(f)].d > eps;
+  };
+  std::vector<int32_t> conflict(size_t(n), -1);
+  std::vector<std::vector<int32_t>> waiting(faces.size());
   for (const int32_t i : order) {
-    if (faces.size() > 2 * alive + 64) {
-      std::vector<Face> live;
-      live.reserve(alive);
-      edge_face.clear();
-      for (const Face& f : faces) {
-        if (f.alive) {
-          for (int k = 0; k < 3; ++k) {
-            edge_face[edge_key(f.v[k], f.v[(k + 1) % 3])] = int32_t(live.size());
-          }
-          live.push_back(f);
-        }
-      }
-      faces.swap(live);
-    }
-    const Eigen::Vector3d q = p(i);
-    visible.clear();
-    for (int32_t f = 0; f < int32_t(faces.size()); ++f) {
-      if (faces[size_t(f)].alive && faces[size_t(f)].n.dot(q) - faces[size_t(f)].d > eps) {
-        visible.push_back(f);
+    for (int32_t f = 0; f < 4; ++f) {
+      if (sees(f, p(i))) {
+        conflict[size_t(i)] = f;
+        waiting[size_t(f)].push_back(i);
+        break;
       }
     }
-    if (visible.empty()) {
+  }
+  std::vector<int32_t> visible, stack, stamp(faces.size(), -1);
+  std::vector<std::pair<int32_t, int32_t>> horizon;
+  for (const int32_t i : order) {
+    const int32_t start = conflict[size_t(i)];
+    conflict[size_t(i)] = -1;
+    if (start < 0) {
       continue;
     }
+    // the faces q sees: a connected region around its conflict face
+    const Eigen::Vector3d q = p(i);
+    visible.clear();
+    stack.assign(1, start);
+    stamp[size_t(start)] = i;
+    while (!stack.empty()) {
+      const int32_t f = stack.back();
+      stack.pop_back();
+      if (!sees(f, q)) {
+        continue;
+      }
+      visible.push_back(f);
+      for (int k = 0; k < 3; ++k) {
+        const auto it =
+            edge_face.find(edge_key(faces[size_t(f)].v[(k + 1) % 3], faces[size_t(f)].v[k]));
+        if (it != edge_face.end() && stamp[size_t(it->second)] != i) {
+          stamp[size_t(it->second)] = i;
+          stack.push_back(it->second);
+        }
+      }
+    }
+    std::sort(visible.begin(), visible.end());
     for (const int32_t f : visible) {
       faces[size_t(f)].alive = false;
     }
-    alive -= visible.size();
     horizon.clear();
     for (const int32_t f : visible) {
       const Face& face = faces[size_t(f)];
@@ -160,16 +175,40 @@ MatX3i convex_hull_3d(const MatX3d& P) {
         edge_face.erase(edge_key(face.v[k], face.v[(k + 1) % 3]));
       }
     }
+    const int32_t first_new = int32_t(faces.size());
     for (const auto& [a, b] : horizon) {
       // keep the removed face's winding: a -> b -> q, outward
       Face f{{a, b, i}, (p(b) - p(a)).cross(q - p(a)).normalized(), 0.0, true};
       f.d = f.n.dot(p(a));
       const int32_t id = int32_t(faces.size());
       faces.push_back(f);
-      ++alive;
+      waiting.emplace_back();
+      stamp.push_back(-1);
       for (int k = 0; k < 3; ++k) {
         edge_face[edge_key(f.v[k], f.v[(k + 1) % 3])] = id;
       }
+    }
+    // the points that waited on a removed face: on a new face they see, else on any live face
+    // they see (rare), else inside
+    for (const int32_t f : visible) {
+      for (const int32_t j : waiting[size_t(f)]) {
+        if (conflict[size_t(j)] != f) {
+          continue;  // inserted already
+        }
+        const Eigen::Vector3d r = p(j);
+        int32_t to = -1;
+        for (int32_t g = first_new; g < int32_t(faces.size()) && to < 0; ++g) {
+          to = sees(g, r) ? g : -1;
+        }
+        for (int32_t g = 0; g < first_new && to < 0; ++g) {
+          to = sees(g, r) ? g : -1;
+        }
+        conflict[size_t(j)] = to;
+        if (to >= 0) {
+          waiting[size_t(to)].push_back(j);
+        }
+      }
+      std::vector<int32_t>().swap(waiting[size_t(f)]);
     }
   }
 
