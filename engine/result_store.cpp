@@ -90,31 +90,42 @@ void ResultStore::exec(const std::string& sql) const {
   }
 }
 
-void ResultStore::bind(const std::string& fingerprint, int64_t jobs) {
-  // the recorded sweep, if any
-  std::string stored;
-  {
-    Statement q(db_, "SELECT value FROM sweep WHERE key = 'fingerprint'", path_);
-    if (sqlite3_step(q.s) == SQLITE_ROW) {
-      stored = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
-    }
-  }
+std::string ResultStore::value(const std::string& key) const {
+  Statement q(db_, "SELECT value FROM sweep WHERE key = ?1", path_);
+  bind_text(q.s, 1, key);
+  return sqlite3_step(q.s) == SQLITE_ROW
+             ? std::string(reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0)))
+             : std::string();
+}
+
+void ResultStore::bind(const std::string& fingerprint, int64_t jobs, const std::string& shard) {
+  // the recorded sweep, if any, and the recorded shard
+  const std::string stored = value("fingerprint");
   if (!stored.empty()) {
     if (stored != fingerprint) {
       throw InputError(path_.string(),
                        "the result store holds another sweep (other models, clicks or options); "
                        "use another --db file");
     }
+    const std::string held = value("shard");
+    if (held != shard) {
+      const auto name = [](const std::string& k) {
+        return k.empty() ? std::string("the whole sweep") : "shard " + k;
+      };
+      throw InputError(path_.string(),
+                       "the result store holds " + name(held) + ", not " + name(shard));
+    }
     return;
   }
   // else this one
   exec("BEGIN");
   Statement put(db_, "INSERT INTO sweep (key, value) VALUES (?1, ?2)", path_);
-  for (const auto& [key, value] : {std::pair<std::string, std::string>{"fingerprint", fingerprint},
-                                   {"jobs", std::to_string(jobs)}}) {
+  for (const auto& [key, text] : {std::pair<std::string, std::string>{"fingerprint", fingerprint},
+                                  {"jobs", std::to_string(jobs)},
+                                  {"shard", shard}}) {
     sqlite3_reset(put.s);
     bind_text(put.s, 1, key);
-    bind_text(put.s, 2, value);
+    bind_text(put.s, 2, text);
     if (sqlite3_step(put.s) != SQLITE_DONE) {
       exec("ROLLBACK");
       throw InputError(path_.string(), std::string("result store: ") + sqlite3_errmsg(db_));
@@ -228,6 +239,56 @@ void ResultStore::put_jobs(const std::vector<JobRow>& jobs) {
     }
   }
   exec("COMMIT");
+}
+
+MergeSummary merge_stores(const std::filesystem::path& output,
+                          const std::vector<std::filesystem::path>& inputs) {
+  MergeSummary summary;
+  ResultStore out(output);
+  for (const std::filesystem::path& in : inputs) {
+    // the input's sweep: the output's (or, for a new output, the first input's)
+    if (!std::filesystem::is_regular_file(in)) {
+      throw InputError(in.string(), "no such result store");
+    }
+    std::string fingerprint, jobs;
+    {
+      const ResultStore source(in);
+      fingerprint = source.value("fingerprint");
+      jobs = source.value("jobs");
+    }
+    if (fingerprint.empty()) {
+      throw InputError(in.string(), "the result store holds no sweep");
+    }
+    try {
+      out.bind(fingerprint, std::stoll(jobs), "");
+    } catch (const InputError& e) {
+      throw InputError(in.string(), "cannot join " + output.string() + ": " + e.problem());
+    }
+    summary.jobs = std::stoll(jobs);
+    // its rows, each once
+    out.merge_from(in);
+  }
+  summary.rows = out.job_count();
+  return summary;
+}
+
+void ResultStore::merge_from(const std::filesystem::path& in) {
+  Statement attach(db_, "ATTACH DATABASE ?1 AS source", path_);
+  bind_text(attach.s, 1, in.string());
+  if (sqlite3_step(attach.s) != SQLITE_DONE) {
+    throw InputError(in.string(),
+                     std::string("cannot open the result store: ") + sqlite3_errmsg(db_));
+  }
+  try {
+    exec(
+        "BEGIN; INSERT OR IGNORE INTO jobs SELECT * FROM source.jobs; "
+        "INSERT OR REPLACE INTO models SELECT * FROM source.models; COMMIT;");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    sqlite3_exec(db_, "DETACH DATABASE source", nullptr, nullptr, nullptr);
+    throw;
+  }
+  exec("DETACH DATABASE source");
 }
 
 void export_store(const std::filesystem::path& path, const std::string& table, bool jsonl,

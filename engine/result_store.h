@@ -56,9 +56,10 @@ class ResultStore {
   ResultStore(const ResultStore&) = delete;
   ResultStore& operator=(const ResultStore&) = delete;
 
-  /// Tie the store to one sweep: the first call records `fingerprint` and the job count; later
-  /// ones (a resume) throw InputError naming the file when the store holds another sweep.
-  void bind(const std::string& fingerprint, int64_t jobs);
+  /// Tie the store to one sweep (or one shard of it, "K/N"; "" for the whole): the first call
+  /// records `fingerprint`, the sweep's job count and the shard; later ones (a resume) throw
+  /// InputError naming the file when the store holds another sweep or another shard.
+  void bind(const std::string& fingerprint, int64_t jobs, const std::string& shard = "");
   /// Which of jobs 0 .. jobs-1 are committed.
   std::vector<bool> done(int64_t jobs) const;
   /// Record the models (replacing earlier rows of the same role and id), in one transaction.
@@ -67,6 +68,11 @@ class ResultStore {
   void put_jobs(const std::vector<JobRow>& jobs);
   /// Number of job rows.
   int64_t job_count() const;
+  /// A value of the sweep table ("fingerprint", "jobs", "shard"); "" when absent.
+  std::string value(const std::string& key) const;
+  /// Copy every row of the store at `in` that this one lacks (models: replaced), in one
+  /// transaction; the caller checks that both hold the same sweep.
+  void merge_from(const std::filesystem::path& in);
   const std::filesystem::path& path() const { return path_; }
 
  private:
@@ -74,6 +80,15 @@ class ResultStore {
   std::filesystem::path path_;
   sqlite3* db_ = nullptr;
 };
+
+/// Join the stores `inputs` (shards of one sweep) into the store at `output` (created, or one
+/// of the same sweep): every job and model row once. Throws InputError naming the first store
+/// of another sweep. Returns the sweep's job count and the rows the output then holds.
+struct MergeSummary {
+  int64_t jobs = 0, rows = 0;
+};
+MergeSummary merge_stores(const std::filesystem::path& output,
+                          const std::vector<std::filesystem::path>& inputs);
 
 /// Write a table of the store at `path` (`jobs` or `models`) to `out`, ordered by id (models:
 /// the objects', then the environments'), as CSV

@@ -185,6 +185,9 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
   if (spec.batch < 1) {
     throw std::invalid_argument("a sweep's batch must hold at least one job");
   }
+  if (spec.shards < 1 || spec.shard < 0 || spec.shard >= spec.shards) {
+    throw std::invalid_argument("a sweep's shard must be K/N with 1 <= K <= N");
+  }
   SweepSummary summary;
 
   // the models, each loaded and clustered once; a failure is its row's error
@@ -235,14 +238,17 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
       }
     }
   }
-  summary.jobs = int64_t(jobs.size());
+  summary.sweep_jobs = int64_t(jobs.size());
 
-  // the store: this sweep's, with what earlier runs committed
-  store.bind(fingerprint(spec, models, clicks), summary.jobs);
+  // the store: this sweep's (this shard's), with what earlier runs committed
+  const std::string shard =
+      spec.shards > 1 ? std::to_string(spec.shard + 1) + "/" + std::to_string(spec.shards) : "";
+  store.bind(fingerprint(spec, models, clicks), summary.sweep_jobs, shard);
   store.put_models(rows);
-  const std::vector<bool> done = store.done(summary.jobs);
+  const std::vector<bool> done = store.done(summary.sweep_jobs);
   std::vector<int64_t> pending;
-  for (int64_t id = 0; id < summary.jobs; ++id) {
+  for (int64_t id = spec.shard; id < summary.sweep_jobs; id += spec.shards) {
+    ++summary.jobs;
     if (!done[size_t(id)]) {
       pending.push_back(id);
     }

@@ -25,6 +25,9 @@ struct SweepSpec {
   PlacementOptions place;
   std::filesystem::path cache_dir;  ///< clusters; empty: none
   int batch = 64;                   ///< jobs per committed transaction
+  /// Run only shard `shard` of `shards` (0-based): the jobs whose number leaves that remainder
+  /// (a store per shard; plinth merge joins them).
+  int shard = 0, shards = 1;
 };
 
 /// Where a sweep is, for progress reports.
@@ -37,7 +40,8 @@ struct SweepProgress {
 
 /// What a sweep did.
 struct SweepSummary {
-  int64_t jobs = 0, skipped = 0, ran = 0, failed = 0, found = 0;
+  int64_t sweep_jobs = 0;                                         ///< of the whole sweep
+  int64_t jobs = 0, skipped = 0, ran = 0, failed = 0, found = 0;  ///< of this shard
   int64_t models = 0, failed_models = 0;
   double time_s = 0;
 };

@@ -137,8 +137,10 @@ int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream&
        ok;
   out << "\nmore: plinth info MODEL [--json], plinth cluster MODEL [--json F] [--render PNG],\n"
       << "      plinth place --object O --env E --click X,Y,Z [--json F] [--export F.glb]\n"
-      << "                   [--validate] [--robot URDF --base X,Y,Z],\n"
+      << "                   [--validate] [--robot URDF --base X,Y,Z [--reach-map auto]],\n"
       << "      plinth validate --object O... --env E... [--clicks N],\n"
+      << "      plinth reach-map --robot URDF [--check N],\n"
+      << "      plinth sweep --objects O... --envs E... --clicks grid:M --db F, plinth export F --csv,\n"
       << "      plinth models, plinth --help\n";
   return ok ? 0 : 1;
 }

@@ -201,8 +201,12 @@ int run_sweep_command(const plinth::SweepSpec& spec, const std::string& db, int 
     std::fflush(stderr);
   };
   const plinth::SweepSummary s = plinth::run_sweep(spec, store, progress);
-  std::printf("sweep        %lld jobs (%zu objects x %zu environments x their clicks) in %s\n",
-              static_cast<long long>(s.jobs), spec.objects.size(), spec.envs.size(), db.c_str());
+  std::printf("sweep        %lld jobs (%zu objects x %zu environments x their clicks)",
+              static_cast<long long>(s.sweep_jobs), spec.objects.size(), spec.envs.size());
+  if (spec.shards > 1) {
+    std::printf(", shard %d/%d: %lld", spec.shard + 1, spec.shards, static_cast<long long>(s.jobs));
+  }
+  std::printf(" in %s\n", db.c_str());
   std::printf("ran          %lld (%lld committed before), %lld with a placement, %lld failed\n",
               static_cast<long long>(s.ran), static_cast<long long>(s.skipped),
               static_cast<long long>(s.found), static_cast<long long>(s.failed));
@@ -530,6 +534,10 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--batch", sweep.batch, "Jobs per committed transaction")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  std::string sweep_shard;
+  sweep_cmd->add_option("--shard", sweep_shard,
+                        "Run shard K of N (K/N, 1-based): every job whose number leaves K-1 "
+                        "divided by N, into its own store (plinth merge joins them)");
   sweep_cmd->add_option("--yaw-steps", sweep.place.yaw_steps, "Turns about the contact normal")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -544,6 +552,15 @@ int main(int argc, char** argv) {
       ->add_option("--longest-side", sweep_longest_side,
                    "Scale each object to this longest side, metres (as --object-longest-side)")
       ->check(CLI::PositiveNumber);
+
+  // plinth merge
+  auto* merge_cmd =
+      app.add_subcommand("merge", "Join the stores of a sweep's shards into one store");
+  std::string merge_db;
+  std::vector<std::string> merge_inputs;
+  merge_cmd->add_option("--db", merge_db, "The joined store (created, or one of the same sweep)")
+      ->required();
+  merge_cmd->add_option("STORES", merge_inputs, "The shards' stores")->required();
 
   // plinth export
   auto* export_cmd =
@@ -767,8 +784,27 @@ int main(int argc, char** argv) {
       sweep.objects = plinth::expand_model_paths(sweep_objects, false);
       sweep.envs = plinth::expand_model_paths(sweep_envs, true);
       sweep.clicks = plinth::parse_click_set(sweep_clicks);
+      if (!sweep_shard.empty()) {
+        // K/N, 1 <= K <= N
+        const size_t slash = sweep_shard.find('/');
+        int k = 0, n = 0;
+        if (slash == std::string::npos || std::sscanf(sweep_shard.c_str(), "%d/%d", &k, &n) != 2 ||
+            k < 1 || k > n || std::to_string(k) + "/" + std::to_string(n) != sweep_shard) {
+          throw std::invalid_argument("--shard takes K/N with 1 <= K <= N: " + sweep_shard);
+        }
+        sweep.shard = k - 1;
+        sweep.shards = n;
+      }
       sweep.cache_dir = cache_dir;
       return run_sweep_command(sweep, sweep_db, sweep_threads);
+    }
+    if (merge_cmd->parsed()) {
+      const std::vector<std::filesystem::path> inputs(merge_inputs.begin(), merge_inputs.end());
+      const plinth::MergeSummary m = plinth::merge_stores(merge_db, inputs);
+      std::printf("merged       %zu stores into %s: %lld of %lld jobs%s\n", inputs.size(),
+                  merge_db.c_str(), static_cast<long long>(m.rows), static_cast<long long>(m.jobs),
+                  m.rows == m.jobs ? "" : " (rerun plinth sweep on it for the rest)");
+      return 0;
     }
     if (export_cmd->parsed()) {
       if (!export_csv && !export_jsonl) {

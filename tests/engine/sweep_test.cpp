@@ -118,6 +118,42 @@ TEST(Sweep, ARerunResumesAndComputesOnlyWhatIsMissing) {
   EXPECT_EQ(rows_without_times(db, "jobs"), complete);
 }
 
+TEST(Sweep, ShardsMergedEqualTheWholeSweep) {
+  const fs::path whole = test::temp_dir() / "whole.db";
+  const SweepSummary all = run_into(small_sweep(), whole);
+  std::vector<fs::path> parts;
+  int64_t jobs = 0;
+  for (int k = 0; k < 3; ++k) {
+    SweepSpec spec = small_sweep();
+    spec.shard = k;
+    spec.shards = 3;
+    parts.push_back(test::temp_dir() / ("shard" + std::to_string(k) + ".db"));
+    const SweepSummary s = run_into(spec, parts.back());
+    EXPECT_EQ(s.sweep_jobs, all.jobs);
+    jobs += s.jobs;
+  }
+  EXPECT_EQ(jobs, all.jobs);
+  // two shards joined: a part; all three: the whole sweep, row for row
+  const fs::path joined = test::temp_dir() / "joined.db";
+  EXPECT_LT(merge_stores(joined, {parts[0], parts[1]}).rows, all.jobs);
+  const MergeSummary m = merge_stores(joined, {parts[2], parts[1]});
+  EXPECT_EQ(m.rows, all.jobs);
+  EXPECT_EQ(rows_without_times(joined, "jobs"), rows_without_times(whole, "jobs"));
+  EXPECT_EQ(rows_without_times(joined, "models"), rows_without_times(whole, "models"));
+  // a shard's store is not resumed as the whole sweep, nor joined with another sweep's
+  EXPECT_THROW(run_into(small_sweep(), parts[0]), InputError);
+  SweepSpec other = small_sweep();
+  other.clicks = parse_click_set("grid:0.3");
+  const fs::path foreign = test::temp_dir() / "foreign.db";
+  run_into(other, foreign);
+  try {
+    merge_stores(joined, {foreign});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), foreign.string());
+  }
+}
+
 TEST(Sweep, AStoreOfAnotherSweepIsAnErrorNamingIt) {
   const fs::path db = test::temp_dir() / "other.db";
   run_into(small_sweep(), db);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -379,15 +380,18 @@ TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
       "sweep --objects gen:cube gen:mug gen:box --envs gen:table gen:shelf --clicks grid:0.1 "
       "--no-clearance --batch 4 --threads 2 --db ";
   const std::string whole = (test::temp_dir() / "whole.db").string();
+  const auto t0 = std::chrono::steady_clock::now();
   const CliRun uninterrupted = plinth(args + whole);
+  const double duration =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.err;
   const std::string killed = (test::temp_dir() / "killed.db").string();
   uint64_t state = 12345;
   int kills = 0, code = -1;
   for (int run = 0; run < 12 && code != 0; ++run) {
-    // kill after 0.2 to 1.2 s (the whole sweep takes a few seconds)
+    // kill after 10% to 60% of an uninterrupted run's time (which includes loading the models)
     state = state * 6364136223846793005ull + 1442695040888963407ull;
-    const double after = 0.2 + double(state >> 40) / double(1ull << 24);
+    const double after = duration * (0.1 + 0.5 * double(state >> 40) / double(1ull << 24));
     char limit[32];
     std::snprintf(limit, sizeof limit, "%.2f", after);
     const CliRun r = [&] {
@@ -432,6 +436,21 @@ TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
   EXPECT_EQ(missing.code, 2);
   EXPECT_THAT(missing.err, HasSubstr("none.db"));
   EXPECT_EQ(plinth("export " + killed).code, 2);
+  // shards joined by plinth merge: the same store
+  std::string parts;
+  for (const char* shard : {"1/2", "2/2"}) {
+    const std::string db =
+        (test::temp_dir() / ("part" + std::string(1, shard[0]) + ".db")).string();
+    const CliRun r = plinth(args + db + " --shard " + shard);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr(std::string("shard ") + shard));
+    parts += " " + db;
+  }
+  const std::string joined = (test::temp_dir() / "joined.db").string();
+  const CliRun merged = plinth("merge --db " + joined + parts);
+  ASSERT_EQ(merged.code, 0) << merged.err;
+  EXPECT_EQ(rows(joined), a);
+  EXPECT_EQ(plinth(args + joined + " --shard 3/2").code, 2);
   EXPECT_EQ(plinth("sweep --objects gen:cube --envs gen:table --clicks grid:x --db " + killed).code,
             2);
 }
