@@ -15,6 +15,7 @@ plinth_add_benchmark(model_bench)
 plinth_add_benchmark(cluster_bench)
 plinth_add_benchmark(place_bench)
 plinth_add_benchmark(reach_bench)
+plinth_add_benchmark(sweep_bench)
 target_compile_definitions(reach_bench PRIVATE PLINTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(place_bench PRIVATE embree)
 # the peer: CGAL's VSA, in its own translation unit
@@ -35,5 +36,7 @@ add_custom_target(bench-run
   COMMAND $<TARGET_FILE:reach_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/reach_bench.json
           --benchmark_out_format=json --benchmark_repetitions=3
           --benchmark_report_aggregates_only=true
+  COMMAND $<TARGET_FILE:sweep_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/sweep_bench.json
+          --benchmark_out_format=json
   DEPENDS ${PLINTH_BENCH_TARGETS}
   USES_TERMINAL)
