@@ -21,6 +21,20 @@ struct Header {
 
 }  // namespace
 
+const char* cache_result_name(CacheResult r) {
+  switch (r) {
+    case CacheResult::kNone:
+      return "none";
+    case CacheResult::kHit:
+      return "hit";
+    case CacheResult::kStored:
+      return "stored";
+    case CacheResult::kReplaced:
+      return "replaced";
+  }
+  return "none";
+}
+
 std::filesystem::path cache_entry_path(const std::filesystem::path& dir, const CacheEntryKind& kind,
                                        uint64_t key) {
   char name[40];

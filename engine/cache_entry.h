@@ -27,6 +27,17 @@ struct Fnv {
   }
 };
 
+/// What a cache lookup did.
+enum class CacheResult {
+  kNone,      ///< no cache in use, or it could not be written (the result is still right)
+  kHit,       ///< read from the cache
+  kStored,    ///< computed and stored
+  kReplaced,  ///< a stale or corrupt entry was found, recomputed and replaced
+};
+
+/// "none", "hit", "stored" or "replaced".
+const char* cache_result_name(CacheResult r);
+
 /// A kind of entry: an 8-byte magic, the version of what computed it, the file extension.
 struct CacheEntryKind {
   char magic[8];
@@ -49,5 +60,34 @@ std::optional<std::string> read_cache_entry(const std::filesystem::path& path,
 /// created); false when that fails, leaving no file behind.
 bool write_cache_entry(const std::filesystem::path& path, const CacheEntryKind& kind, uint64_t key,
                        std::string_view payload);
+
+/// The value under `key` of `kind` in the cache folder `dir`: parse(payload) of an intact entry
+/// (a std::optional, empty when the payload does not add up), else compute(), stored as
+/// serialize(value). A damaged entry is replaced; a folder that cannot be written only turns the
+/// cache off. `dir` empty: compute() alone. `result` says which happened.
+template <typename Parse, typename Compute, typename Serialize>
+auto cached_entry(const CacheEntryKind& kind, uint64_t key, const std::filesystem::path& dir,
+                  CacheResult& result, Parse&& parse, Compute&& compute, Serialize&& serialize)
+    -> decltype(compute()) {
+  result = CacheResult::kNone;
+  if (dir.empty()) {
+    return compute();
+  }
+  // an intact entry answers; a damaged one is replaced
+  const std::filesystem::path path = cache_entry_path(dir, kind, key);
+  bool corrupt = false;
+  if (const std::optional<std::string> payload = read_cache_entry(path, kind, key, corrupt)) {
+    if (auto cached = parse(*payload)) {
+      result = CacheResult::kHit;
+      return std::move(*cached);
+    }
+    corrupt = true;
+  }
+  auto value = compute();
+  if (write_cache_entry(path, kind, key, serialize(value))) {
+    result = corrupt ? CacheResult::kReplaced : CacheResult::kStored;
+  }
+  return value;
+}
 
 }  // namespace plinth

@@ -56,44 +56,17 @@ std::optional<FaceLabels> parse_labels(const std::string& payload, int64_t faces
 template <typename Compute>
 FaceLabels cached_labels(const CacheEntryKind& kind, uint64_t key, int64_t faces,
                          const std::filesystem::path& dir, CacheResult& result, Compute&& compute) {
-  result = CacheResult::kNone;
-  if (dir.empty()) {
-    return compute();
-  }
-  // an intact entry answers; a damaged one is replaced
-  const std::filesystem::path path = cache_entry_path(dir, kind, key);
-  bool corrupt = false;
-  if (const auto payload = read_cache_entry(path, kind, key, corrupt)) {
-    if (auto cached = parse_labels(*payload, faces)) {
-      result = CacheResult::kHit;
-      return *cached;
-    }
-    corrupt = true;
-  }
-  FaceLabels labels = compute();
-  std::string payload(reinterpret_cast<const char*>(&labels.count), 4);
-  payload.append(reinterpret_cast<const char*>(labels.label.data()), labels.label.size() * 4);
-  if (write_cache_entry(path, kind, key, payload)) {
-    result = corrupt ? CacheResult::kReplaced : CacheResult::kStored;
-  }
-  return labels;
+  return cached_entry(
+      kind, key, dir, result,
+      [&](const std::string& payload) { return parse_labels(payload, faces); }, compute,
+      [](const FaceLabels& labels) {
+        std::string payload(reinterpret_cast<const char*>(&labels.count), 4);
+        payload.append(reinterpret_cast<const char*>(labels.label.data()), labels.label.size() * 4);
+        return payload;
+      });
 }
 
 }  // namespace
-
-const char* cache_result_name(CacheResult r) {
-  switch (r) {
-    case CacheResult::kNone:
-      return "none";
-    case CacheResult::kHit:
-      return "hit";
-    case CacheResult::kStored:
-      return "stored";
-    case CacheResult::kReplaced:
-      return "replaced";
-  }
-  return "none";
-}
 
 uint64_t planar_clusters_key(const Mesh& mesh, const PlanarClusterOptions& options) {
   Fnv f = mesh_hash(mesh, kPlanarClustersVersion);

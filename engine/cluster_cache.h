@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/cache_entry.h"
 #include "engine/mesh.h"
 #include "kernels/convex_decomposition.h"
 #include "kernels/face_adjacency.h"
@@ -21,17 +22,6 @@ inline constexpr uint32_t kPlanarClustersVersion = 2;  // 2: parallel parts
 
 /// Bump when convex_decomposition can give other pieces for the same input.
 inline constexpr uint32_t kConvexDecompositionVersion = 1;
-
-/// What a cache lookup did.
-enum class CacheResult {
-  kNone,      ///< no cache in use, or it could not be written (the result is still right)
-  kHit,       ///< read from the cache
-  kStored,    ///< computed and stored
-  kReplaced,  ///< a stale or corrupt entry was found, recomputed and replaced
-};
-
-/// "none", "hit", "stored" or "replaced".
-const char* cache_result_name(CacheResult r);
 
 /// The cache key of a mesh and the clustering thresholds: a 64-bit hash of the repaired mesh's
 /// positions and indices, the thresholds and kPlanarClustersVersion.

@@ -702,7 +702,9 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const auto exact_reach = [&] {
     reached = reach(*options.reach, X_OT, X_touch, g_W);
     (reached.reachable ? out.reach.ik_confirmed : out.reach.ik_rejected) = 1;
-    out.rejected_by = PlacementTest::kReach;
+    if (!reached.reachable) {
+      out.rejected_by = PlacementTest::kReach;
+    }
     return reached.reachable;
   };
   if (options.reach && !by_map && !exact_reach()) {

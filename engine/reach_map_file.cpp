@@ -162,31 +162,17 @@ ReachMap read_reach_map(const std::filesystem::path& path, const ReachMapSource*
 
 ReachMap cached_reach_map(const ReachMapSource& source, const std::filesystem::path& dir,
                           CacheResult& result) {
-  result = CacheResult::kNone;
-  const uint64_t key = reach_map_key(source);
-  const auto build = [&] {
-    return build_reach_map(read_arm_chain(source.urdf, source.base_link, source.tool_link),
-                           source.options);
-  };
-  if (dir.empty()) {
-    return build();
-  }
-  // an intact entry answers; a damaged one is replaced
-  const std::filesystem::path path = cache_entry_path(dir, kReachMapEntry, key);
-  bool corrupt = false;
-  if (const auto payload = read_cache_entry(path, kReachMapEntry, key, corrupt)) {
-    ReachMapOptions stored;
-    if (auto map = map_of(*payload, stored)) {
-      result = CacheResult::kHit;
-      return std::move(*map);
-    }
-    corrupt = true;
-  }
-  ReachMap map = build();
-  if (write_cache_entry(path, kReachMapEntry, key, payload_of(map, source.options))) {
-    result = corrupt ? CacheResult::kReplaced : CacheResult::kStored;
-  }
-  return map;
+  return cached_entry(
+      kReachMapEntry, reach_map_key(source), dir, result,
+      [](const std::string& payload) {
+        ReachMapOptions stored;
+        return map_of(payload, stored);
+      },
+      [&] {
+        return build_reach_map(read_arm_chain(source.urdf, source.base_link, source.tool_link),
+                               source.options);
+      },
+      [&](const ReachMap& map) { return payload_of(map, source.options); });
 }
 
 }  // namespace plinth

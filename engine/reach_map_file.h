@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "engine/cluster_cache.h"
+#include "engine/cache_entry.h"
 #include "kernels/reach_map.h"
 
 namespace plinth {

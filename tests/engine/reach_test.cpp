@@ -28,14 +28,20 @@ TEST(Reach, TheTopGraspIsOverTheCoGPointingDown) {
   EXPECT_TRUE((X_OT.linear() * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitZ()));
 }
 
-// a UR5 at one end of a 3 m table: a cube set down near it is reachable, at the far end not
-TEST(Reach, OnAWideTableFarPlacementsAreRejectedAndNearOnesAccepted) {
-  const auto cube = prepare("gen:cube");
-  const auto table = prepare("gen:table:x=3,y=1");
+// every placement on the 3 m table, for a UR5 at its -x end
+PlacementOptions wide_table_options() {
   PlacementOptions options;
   options.all = true;
   options.clearance = false;
   options.reach = ur5_at({-1.3, 0.0, 0.75});
+  return options;
+}
+
+// a UR5 at one end of a 3 m table: a cube set down near it is reachable, at the far end not
+TEST(Reach, OnAWideTableFarPlacementsAreRejectedAndNearOnesAccepted) {
+  const auto cube = prepare("gen:cube");
+  const auto table = prepare("gen:table:x=3,y=1");
+  PlacementOptions options = wide_table_options();
 
   const PlacementResult near = place(*cube, *table, {-0.8, 0.1, 0.75}, options);
   ASSERT_FALSE(near.placements.empty()) << near.note;
@@ -68,10 +74,7 @@ TEST(Reach, OnAWideTableFarPlacementsAreRejectedAndNearOnesAccepted) {
 TEST(Reach, WithAMapTheMapRejectsAndExactIkConfirmsTheReportedPlacements) {
   const auto cube = prepare("gen:cube");
   const auto table = prepare("gen:table:x=3,y=1");
-  PlacementOptions options;
-  options.all = true;
-  options.clearance = false;
-  options.reach = ur5_at({-1.3, 0.0, 0.75});
+  PlacementOptions options = wide_table_options();
   options.reach->map =
       std::make_shared<const ReachMap>(build_reach_map(options.reach->arm->chain(), {}));
 

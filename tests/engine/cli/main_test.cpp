@@ -27,10 +27,11 @@ struct CliRun {
   std::string err;  // stderr
 };
 
-// run `plinth ARGS`, capturing both streams and the exit code
-CliRun plinth(const std::string& args) {
+// run `plinth ARGS` (after `prefix`, a command such as `timeout 1` that runs it), capturing
+// both streams and the exit code
+CliRun plinth(const std::string& args, const std::string& prefix = "") {
   const std::string err_file = (test::temp_dir() / "stderr.txt").string();
-  const std::string cmd = std::string(PLINTH_BINARY) + " " + args + " 2>" + err_file;
+  const std::string cmd = prefix + std::string(PLINTH_BINARY) + " " + args + " 2>" + err_file;
   CliRun r;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -394,16 +395,7 @@ TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
     const double after = duration * (0.1 + 0.5 * double(state >> 40) / double(1ull << 24));
     char limit[32];
     std::snprintf(limit, sizeof limit, "%.2f", after);
-    const CliRun r = [&] {
-      const std::string err_file = (test::temp_dir() / "stderr.txt").string();
-      CliRun out;
-      const int status =
-          std::system(("timeout -s KILL " + std::string(limit) + " " + PLINTH_BINARY + " " + args +
-                       killed + " >/dev/null 2>" + err_file)
-                          .c_str());
-      out.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      return out;
-    }();
+    const CliRun r = plinth(args + killed, "timeout -s KILL " + std::string(limit) + " ");
     code = r.code;
     kills += code == 137 ? 1 : 0;  // timeout's exit for a KILLed child
     ASSERT_TRUE(code == 0 || code == 137) << "exit " << code;
