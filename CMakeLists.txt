@@ -42,6 +42,12 @@ set_target_properties(HACD::HACD PROPERTIES IMPORTED_LOCATION "${HACD_LIBRARY}"
 find_package(orocos_kdl REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
+# MPI (Open MPI) for sweeps across ranks; without it plinth builds and shards with --shard only
+find_package(MPI COMPONENTS CXX)
+if(NOT MPI_CXX_FOUND)
+  message(STATUS "MPI not found: plinth sweep runs without mpirun (install libopenmpi-dev)")
+endif()
+
 # SuiteSparse 5 ships no CMake config: find CXSparse and Mongoose by hand
 find_path(CXSPARSE_INCLUDE_DIR cs.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CXSPARSE_LIBRARY cxsparse REQUIRED)

@@ -35,6 +35,11 @@ target_link_libraries(plinth_engine
   PUBLIC plinth_kernels plinth_datasets nlohmann_json::nlohmann_json
   PRIVATE assimp::assimp PkgConfig::URDFDOM SQLite::SQLite3 TBB::tbb ${OpenCV_LIBS} plinth_warnings)
 
-add_executable(plinth cli/main.cpp cli/demo.cpp)
-target_link_libraries(plinth PRIVATE plinth_engine CLI11::CLI11 plinth_warnings)
+add_executable(plinth cli/main.cpp cli/demo.cpp cli/mpi_world.cpp cli/sweep_command.cpp)
+target_link_libraries(plinth PRIVATE plinth_engine CLI11::CLI11 TBB::tbb plinth_warnings)
+# MPI only in the command line's world file: sweeps across ranks under mpirun
+if(MPI_CXX_FOUND)
+  target_link_libraries(plinth PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(cli/mpi_world.cpp PROPERTIES COMPILE_DEFINITIONS PLINTH_HAVE_MPI)
+endif()
 target_compile_definitions(plinth PRIVATE PLINTH_VERSION="${PROJECT_VERSION}")

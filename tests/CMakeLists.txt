@@ -57,5 +57,8 @@ target_compile_definitions(plinth_tests PRIVATE
   PLINTH_BINARY="$<TARGET_FILE:plinth>"
   PLINTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PLINTH_ROBOTS="${PROJECT_SOURCE_DIR}/datasets/robots")
+if(MPI_CXX_FOUND)
+  target_compile_definitions(plinth_tests PRIVATE PLINTH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 add_dependencies(plinth_tests plinth)
 gtest_discover_tests(plinth_tests DISCOVERY_TIMEOUT 60)

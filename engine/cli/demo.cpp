@@ -140,7 +140,8 @@ int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream&
       << "                   [--validate] [--robot URDF --base X,Y,Z [--reach-map auto]],\n"
       << "      plinth validate --object O... --env E... [--clicks N],\n"
       << "      plinth reach-map --robot URDF [--check N],\n"
-      << "      plinth sweep --objects O... --envs E... --clicks grid:M --db F, plinth export F --csv,\n"
+      << "      plinth sweep --objects O... --envs E... --clicks grid:M --db F, plinth export F "
+         "--csv,\n"
       << "      plinth models, plinth --help\n";
   return ok ? 0 : 1;
 }

@@ -1,9 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // plinth's command line: parses, calls the engine, prints. Exit codes: 0 success, 2 bad input
 // (a file or an argument), 1 an internal failure.
-#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <array>
@@ -19,6 +17,7 @@
 
 #include "datasets/generated/generated_models.h"
 #include "engine/cli/demo.h"
+#include "engine/cli/sweep_command.h"
 #include "engine/clusters.h"
 #include "engine/datasets_path.h"
 #include "engine/error.h"
@@ -174,46 +173,6 @@ int run_reach_map(const plinth::ReachMapSource& source, const std::string& inspe
   if (!json_path.empty()) {
     plinth::write_file_atomically(json_path, j.dump(2) + "\n");
   }
-  return 0;
-}
-
-// plinth sweep: run it with progress on standard error (a live line on a terminal, a line
-// every 10 s otherwise), then a summary
-int run_sweep_command(const plinth::SweepSpec& spec, const std::string& db, int threads) {
-  std::optional<tbb::global_control> limit;
-  if (threads > 0) {
-    limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
-  }
-  plinth::ResultStore store(db);
-  const bool tty = isatty(fileno(stderr)) != 0;
-  double last_line = -1e9;
-  const auto progress = [&](const plinth::SweepProgress& p) {
-    const bool end = p.done == p.total;
-    if (!tty && !end && p.elapsed_s - last_line < 10) {
-      return;
-    }
-    last_line = p.elapsed_s;
-    const double rate = double(p.done - p.skipped) / std::max(p.elapsed_s, 1e-9);
-    const double eta = rate > 0 ? double(p.total - p.done) / rate : 0;
-    std::fprintf(stderr, "%s%lld/%lld jobs, %.1f jobs/s, ETA %.0f s%s", tty ? "\r" : "",
-                 static_cast<long long>(p.done), static_cast<long long>(p.total), rate, eta,
-                 tty && !end ? "   " : "\n");
-    std::fflush(stderr);
-  };
-  const plinth::SweepSummary s = plinth::run_sweep(spec, store, progress);
-  std::printf("sweep        %lld jobs (%zu objects x %zu environments x their clicks)",
-              static_cast<long long>(s.sweep_jobs), spec.objects.size(), spec.envs.size());
-  if (spec.shards > 1) {
-    std::printf(", shard %d/%d: %lld", spec.shard + 1, spec.shards, static_cast<long long>(s.jobs));
-  }
-  std::printf(" in %s\n", db.c_str());
-  std::printf("ran          %lld (%lld committed before), %lld with a placement, %lld failed\n",
-              static_cast<long long>(s.ran), static_cast<long long>(s.skipped),
-              static_cast<long long>(s.found), static_cast<long long>(s.failed));
-  std::printf("models       %lld, %lld failed to load\n", static_cast<long long>(s.models),
-              static_cast<long long>(s.failed_models));
-  std::printf("time         %.2f s, %.1f jobs/s\n", s.time_s,
-              double(s.ran) / std::max(s.time_s, 1e-9));
   return 0;
 }
 
@@ -507,7 +466,8 @@ int main(int argc, char** argv) {
   auto* sweep_cmd = app.add_subcommand(
       "sweep",
       "Place every object at every click of every environment and keep the results in an SQLite "
-      "store; rerun the same command to resume a sweep that was stopped");
+      "store; rerun the same command to resume a sweep that was stopped. Under mpirun -n N the "
+      "jobs split across the N ranks (each its own store DB.rank-K-of-N, merged into DB)");
   plinth::SweepSpec sweep;
   std::vector<std::string> sweep_objects, sweep_envs;
   std::string sweep_clicks = "random:16", sweep_db;
@@ -796,7 +756,7 @@ int main(int argc, char** argv) {
         sweep.shards = n;
       }
       sweep.cache_dir = cache_dir;
-      return run_sweep_command(sweep, sweep_db, sweep_threads);
+      return plinth::run_sweep_command(sweep, sweep_db, sweep_threads);
     }
     if (merge_cmd->parsed()) {
       const std::vector<std::filesystem::path> inputs(merge_inputs.begin(), merge_inputs.end());

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -445,6 +446,68 @@ TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
   EXPECT_EQ(plinth(args + joined + " --shard 3/2").code, 2);
   EXPECT_EQ(plinth("sweep --objects gen:cube --envs gen:table --clicks grid:x --db " + killed).code,
             2);
+}
+
+// the same sweep on 1 thread, on 2 threads and as 2 MPI ranks: the same store, times aside
+TEST(Cli, SweepUnderMpirunEqualsOneProcess) {
+#ifndef PLINTH_MPIEXEC
+  GTEST_SKIP() << "plinth was built without MPI";
+#else
+  const std::string args =
+      "sweep --objects gen:cube gen:mug --envs gen:table gen:shelf --clicks grid:0.15 "
+      "--no-clearance --batch 8 --db ";
+  // every row of a store's table, times aside
+  const auto rows = [&](const std::string& db, const std::string& table) {
+    const CliRun r = plinth("export " + db + " --jsonl --table " + table);
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::vector<nlohmann::json> out;
+    std::istringstream in(r.out);
+    for (std::string line; std::getline(in, line);) {
+      nlohmann::json j = nlohmann::json::parse(line);
+      for (const char* time : {"time_s", "load_s", "cluster_s"}) {
+        j.erase(time);
+      }
+      out.push_back(j);
+    }
+    return out;
+  };
+  const std::string one = (test::temp_dir() / "one.db").string(),
+                    two = (test::temp_dir() / "two.db").string(),
+                    ranks = (test::temp_dir() / "ranks.db").string();
+  ASSERT_EQ(plinth(args + one + " --threads 1").code, 0);
+  ASSERT_EQ(plinth(args + two + " --threads 2").code, 0);
+  // root may run mpirun only when told; two ranks on a machine of any size
+  const std::string mpirun = std::string(PLINTH_MPIEXEC) +
+                             (geteuid() == 0 ? " --allow-run-as-root" : "") +
+                             " --oversubscribe -n 2 ";
+  const CliRun mpi = plinth(args + ranks, mpirun);
+  ASSERT_EQ(mpi.code, 0) << mpi.out << mpi.err;
+  EXPECT_THAT(mpi.out, HasSubstr("2 MPI ranks"));
+  const auto jobs = rows(one, "jobs");
+  EXPECT_GT(jobs.size(), 100u);
+  EXPECT_EQ(rows(two, "jobs"), jobs);
+  EXPECT_EQ(rows(ranks, "jobs"), jobs);
+  EXPECT_EQ(rows(ranks, "models"), rows(one, "models"));
+  // each rank kept its store, holding every other job
+  const auto first = rows(ranks + ".rank-1-of-2", "jobs");
+  ASSERT_EQ(first.size(), (jobs.size() + 1) / 2);
+  EXPECT_EQ(first[1]["id"], 2);
+  // a rerun resumes from the rank stores: nothing left to run
+  const CliRun again = plinth(args + ranks, mpirun);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_THAT(again.out, HasSubstr("ran          0 (" + std::to_string(jobs.size())));
+  // --shard under mpirun, and a store of another sweep: errors from every rank, nothing merged
+  const CliRun both = plinth(args + ranks + " --shard 1/2", mpirun);
+  EXPECT_NE(both.code, 0);
+  EXPECT_THAT(both.err, HasSubstr("--shard and mpirun"));
+  const CliRun other = plinth(
+      "sweep --objects gen:box --envs gen:table --clicks grid:0.2 --no-clearance --db " + ranks,
+      mpirun);
+  EXPECT_NE(other.code, 0);
+  EXPECT_THAT(other.err, HasSubstr("another sweep"));
+  EXPECT_THAT(other.err, HasSubstr("nothing merged"));
+  EXPECT_EQ(rows(ranks, "jobs"), jobs);
+#endif
 }
 
 TEST(Cli, ModelsListsEveryGenerator) {

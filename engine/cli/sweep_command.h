@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// plinth sweep's run: one process, or one rank of several when mpirun started it.
+#pragma once
+
+#include <string>
+
+#include "engine/sweep.h"
+
+namespace plinth {
+
+/// The store a rank of an MPI sweep writes (beside `db`, kept for a resume): DB.rank-K-of-N,
+/// K 1-based.
+std::string rank_store_path(const std::string& db, int rank, int ranks);
+
+/// Run `spec` into the store `db` on `threads` worker threads (0: every core, or under MPI the
+/// cores of this machine shared among its ranks), reporting progress on standard error (a live
+/// line on a terminal, a line every 10 s otherwise) and a summary on standard output. Launched by
+/// mpirun as N ranks, rank K runs shard K of N into its own store and rank 1 merges them into
+/// `db` when all succeeded. Returns the exit code; throws as run_sweep does, and InputError
+/// naming a rank's store.
+int run_sweep_command(SweepSpec spec, const std::string& db, int threads);
+
+}  // namespace plinth
