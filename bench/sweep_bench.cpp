@@ -19,17 +19,18 @@ namespace {
 SweepSpec bench_sweep() {
   SweepSpec spec;
   spec.clicks = parse_click_set("random:16:1");
-  spec.object_load.longest_side = 0.2;
+  LoadOptions object_load;
+  object_load.longest_side = 0.2;
   if (const auto data = shared_datasets()) {
     std::vector<std::string> psb = expand_model_paths({(*data / "psb").string()}, false);
     psb.resize(std::min<size_t>(psb.size(), 8));
-    spec.objects = psb;
+    spec.objects = sweep_models(psb, object_load);
     const std::filesystem::path furniture = *data / "scenes" / "morse" / "furnitures";
-    spec.envs = {(furniture / "IKEA_table_TORSBY.off").string(),
-                 (furniture / "Shelf_1.off").string()};
+    spec.envs = sweep_models(
+        {(furniture / "IKEA_table_TORSBY.off").string(), (furniture / "Shelf_1.off").string()});
   } else {
-    spec.objects = {"gen:cube", "gen:mug", "gen:box", "gen:cylinder"};
-    spec.envs = {"gen:table", "gen:shelf"};
+    spec.objects = sweep_models({"gen:cube", "gen:mug", "gen:box", "gen:cylinder"}, object_load);
+    spec.envs = sweep_models({"gen:table", "gen:shelf"});
   }
   return spec;
 }

@@ -22,9 +22,11 @@ add_library(plinth_engine STATIC
   result_store.cpp
   render.cpp
   robot.cpp
+  robot_setup.cpp
   repair.cpp
   scene_export.cpp
   sweep.cpp
+  sweep_spec_file.cpp
   text_scanner.cpp
   validation.cpp
 )
@@ -33,7 +35,8 @@ target_compile_definitions(plinth_engine PRIVATE
                            PLINTH_DATASETS_DEFAULT="${PLINTH_DATASETS_DEFAULT}")
 target_link_libraries(plinth_engine
   PUBLIC plinth_kernels plinth_datasets nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp PkgConfig::URDFDOM SQLite::SQLite3 TBB::tbb ${OpenCV_LIBS} plinth_warnings)
+  PRIVATE assimp::assimp PkgConfig::URDFDOM SQLite::SQLite3 TBB::tbb yaml-cpp ${OpenCV_LIBS}
+          plinth_warnings)
 
 add_executable(plinth cli/main.cpp cli/demo.cpp cli/mpi_world.cpp cli/sweep_command.cpp)
 target_link_libraries(plinth PRIVATE plinth_engine CLI11::CLI11 TBB::tbb plinth_warnings)

@@ -97,6 +97,11 @@ std::string click_set_text(const ClickSet& set) {
       break;
   }
   out << " slope " << set.max_slope;
+  if (set.region) {
+    const Eigen::Vector3d lo = set.region->min(), hi = set.region->max();
+    out << " region " << lo.x() << "," << lo.y() << "," << lo.z() << " " << hi.x() << "," << hi.y()
+        << "," << hi.z();
+  }
   return out.str();
 }
 
@@ -123,8 +128,21 @@ std::vector<Eigen::Vector3d> clicks_for(const PlacementModel& env, const ClickSe
     lo = lo.cwiseMin(c);
     hi = hi.cwiseMax(c);
   }
+  // clipped to the region's extent across gravity
+  if (set.region) {
+    Eigen::Vector3d r_lo = Eigen::Vector3d::Constant(INFINITY), r_hi = -r_lo;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d p = set.region->corner(Eigen::AlignedBox3d::CornerType(k));
+      const Eigen::Vector3d c(p.dot(e1), p.dot(e2), p.dot(up));
+      r_lo = r_lo.cwiseMin(c);
+      r_hi = r_hi.cwiseMax(c);
+    }
+    // (across gravity only: the rays still start above the whole environment)
+    lo.head<2>() = lo.head<2>().cwiseMax(r_lo.head<2>());
+    hi.head<2>() = hi.head<2>().cwiseMin(r_hi.head<2>());
+  }
   std::vector<Eigen::Vector3d> clicks;
-  if (mesh.V.rows() == 0) {
+  if (mesh.V.rows() == 0 || !(lo.array() <= hi.array()).all()) {
     return clicks;
   }
   // cells centred on the box; each line's ray from above the top down through the bottom
@@ -154,8 +172,10 @@ std::vector<Eigen::Vector3d> clicks_for(const PlacementModel& env, const ClickSe
         // (a line through an edge crosses both its faces once; a face with less than 1 cm of
         // room above it, such as a leg's top under a board, holds nothing)
         const bool upward = w.normalized().dot(up) >= min_cos;
-        if (upward && t - t_above >= kRoomAbove) {
-          clicks.push_back(origin - t * up);
+        const Eigen::Vector3d p_WClick = origin - t * up;
+        if (upward && t - t_above >= kRoomAbove &&
+            (!set.region || set.region->exteriorDistance(p_WClick) <= 1e-9)) {
+          clicks.push_back(p_WClick);
         }
         if (t - t_above > 1e-9) {
           t_above = t;

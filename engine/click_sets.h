@@ -4,7 +4,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,9 @@ struct ClickSet {
   uint64_t seed = 1;                    ///< random
   std::vector<Eigen::Vector3d> points;  ///< points: the same clicks on every environment
   double max_slope = 30.0 * 3.14159265358979323846 / 180.0;  ///< of a clicked face, radians
+  /// grid: only over this box of W (the grid laid over its part of the environment, clicks
+  /// outside it dropped); unset: the whole environment.
+  std::optional<Eigen::AlignedBox3d> region;
 };
 
 /// "grid:SPACING", "random:N[:SEED]" or "X,Y,Z[;X,Y,Z...]"; throws std::invalid_argument
@@ -31,10 +36,10 @@ ClickSet parse_click_set(const std::string& text);
 std::string click_set_text(const ClickSet& set);
 
 /// The clicks of `set` on `env`, in a fixed order. grid: the grid lines of `spacing` across the
-/// environment's box seen along gravity (cells centred on the box), each line's ray down through
-/// the whole box, a click on every face it crosses that faces up within max_slope with at least
-/// 1 cm free above it (every level of a shelf, not a leg's top under its board); random:
-/// sample_clicks with the seed mixed with env_index.
+/// environment's box seen along gravity (clipped to the region; cells centred on the box), each
+/// line's ray down through the whole box, a click on every face it crosses that faces up within
+/// max_slope with at least 1 cm free above it (every level of a shelf, not a leg's top under its
+/// board); random: sample_clicks with the seed mixed with env_index.
 std::vector<Eigen::Vector3d> clicks_for(const PlacementModel& env, const ClickSet& set,
                                         const Eigen::Vector3d& gravity_W, int env_index);
 

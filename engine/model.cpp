@@ -130,6 +130,39 @@ Model load_model(const std::string& source, const LoadOptions& options) {
   return build_model(read_source(source), source, options);
 }
 
+Model load_scene(const std::vector<ScenePart>& parts, const std::string& name,
+                 const LoadOptions& options) {
+  if (parts.empty()) {
+    throw InputError(name, "a scene with no parts");
+  }
+  // each part's meshes scaled and posed, named after its file, faces numbered on across parts
+  Soup soup;
+  soup.format = "scene of " + std::to_string(parts.size()) + " parts";
+  int64_t faces = 0;
+  for (const ScenePart& part : parts) {
+    if (!(part.scale > 0) || !std::isfinite(part.scale)) {
+      throw InputError(part.source, "a scene part's scale must be a positive number");
+    }
+    Soup one = read_source(part.source);
+    if (one.is_cloud) {
+      throw InputError(part.source, "a point cloud as a scene part: load clouds on their own");
+    }
+    const std::string stem = std::filesystem::path(part.source).filename().string();
+    const Eigen::Matrix3d R_WP = part.X_WP.linear();
+    const Eigen::RowVector3d p_WP = part.X_WP.translation().transpose();
+    for (SoupPart& mesh : one.parts) {
+      mesh.V = ((mesh.V * part.scale) * R_WP.transpose()).rowwise() + p_WP;
+      mesh.name = one.parts.size() == 1 ? stem : stem + ":" + mesh.name;
+      for (int64_t& f : mesh.file_face) {
+        f += faces;
+      }
+      faces += int64_t(mesh.num_faces());
+      soup.parts.push_back(std::move(mesh));
+    }
+  }
+  return build_model(std::move(soup), name, options);
+}
+
 Model build_model(Soup soup, const std::string& source, const LoadOptions& options) {
   Model model;
   model.source = source;

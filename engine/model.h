@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -84,6 +85,21 @@ struct Model {
 /// one scene: a MORSE room) or a generated model `gen:NAME[:key=value,...]`.
 /// Throws InputError naming the file for every problem with the input.
 Model load_model(const std::string& source, const LoadOptions& options = {});
+
+/// A part of a composed scene: a model source (a file, a folder of parts or a gen: model),
+/// scaled by `scale` and then placed at X_WP.
+struct ScenePart {
+  std::string source;
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  double scale = 1.0;
+};
+
+/// Load `parts` as one scene named `name` (each part's meshes scaled, posed and named after its
+/// file, their faces numbered on across parts, as a folder's are), then repaired and measured as
+/// one model with `options`. Throws InputError naming the part's file for bad input, and `name`
+/// for a scene without parts.
+Model load_scene(const std::vector<ScenePart>& parts, const std::string& name,
+                 const LoadOptions& options = {});
 
 /// Turn a reader's soup into a repaired, measured model (the second half of load_model).
 Model build_model(Soup soup, const std::string& source, const LoadOptions& options);

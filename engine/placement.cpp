@@ -231,7 +231,11 @@ const CollisionMesh& PlacementModel::clearance_mesh(int32_t c, bool above_only, 
 std::unique_ptr<PlacementModel> load_placement_model(const std::string& source,
                                                      const LoadOptions& options,
                                                      const std::filesystem::path& cache_dir) {
-  Model model = load_model(source, options);
+  return prepare_placement_model(load_model(source, options), cache_dir);
+}
+
+std::unique_ptr<PlacementModel> prepare_placement_model(Model model,
+                                                        const std::filesystem::path& cache_dir) {
   ClusteredModel clusters = cluster_model(model.mesh, {}, cache_dir);
   return std::make_unique<PlacementModel>(std::move(model), std::move(clusters));
 }

@@ -118,6 +118,10 @@ std::unique_ptr<PlacementModel> load_placement_model(const std::string& source,
                                                      const LoadOptions& options = {},
                                                      const std::filesystem::path& cache_dir = {});
 
+/// Cluster a loaded model (cached in cache_dir when given) and prepare it for placement queries.
+std::unique_ptr<PlacementModel> prepare_placement_model(
+    Model model, const std::filesystem::path& cache_dir = {});
+
 /// Options of a placement query (defaults: the paper's eight poses per cluster pair, and the
 /// original code's 1 mm lift for the collision test).
 struct PlacementOptions {

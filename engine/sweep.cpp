@@ -59,11 +59,27 @@ std::string fingerprint(const SweepSpec& spec,
     f.add(uint64_t(s.size()));
     f.add(s.data(), s.size());
   };
-  add_text("plinth sweep 1");
+  add_text("plinth sweep 2");
   for (const auto* list : {&spec.objects, &spec.envs}) {
     f.add(uint64_t(list->size()));
-    for (const std::string& s : *list) {
-      add_text(s);
+    for (const SweepModel& m : *list) {
+      // the source, the parts' sources and poses (the mesh below holds the rest), the contacts
+      // and the grasp
+      add_text(m.source);
+      f.add(uint64_t(m.parts.size()));
+      for (const ScenePart& part : m.parts) {
+        add_text(part.source);
+        f.add(part.X_WP.matrix().data(), 16 * sizeof(double));
+        f.add(part.scale);
+      }
+      f.add(uint64_t(m.contact_points_O.size()));
+      for (const Eigen::Vector3d& p : m.contact_points_O) {
+        f.add(p.data(), 3 * sizeof(double));
+      }
+      f.add(uint8_t(m.X_OT.has_value()));
+      if (m.X_OT) {
+        f.add(m.X_OT->matrix().data(), 16 * sizeof(double));
+      }
     }
   }
   for (const auto& m : models) {
@@ -93,6 +109,28 @@ std::string fingerprint(const SweepSpec& spec,
        {o.yaw_steps, int(o.all), int(o.full_support), int(o.clearance), int(o.reach.has_value())}) {
     f.add(v);
   }
+  f.add(uint64_t(o.contact_points_O.size()));
+  for (const Eigen::Vector3d& p : o.contact_points_O) {
+    f.add(p.data(), 3 * sizeof(double));
+  }
+  // the robot: its chain, base, grasp, lift and whether a map answers
+  if (o.reach) {
+    const ReachOptions& r = *o.reach;
+    for (const ArmJoint& joint : r.arm->chain().joints) {
+      f.add(uint8_t(joint.type));
+      f.add(joint.X_PJ.matrix().data(), 16 * sizeof(double));
+      f.add(joint.axis.data(), 3 * sizeof(double));
+      f.add(joint.lower);
+      f.add(joint.upper);
+    }
+    f.add(r.X_WB.matrix().data(), 16 * sizeof(double));
+    f.add(uint8_t(r.X_OT.has_value()));
+    if (r.X_OT) {
+      f.add(r.X_OT->matrix().data(), 16 * sizeof(double));
+    }
+    f.add(r.preplace_lift);
+    f.add(uint8_t(r.map != nullptr));
+  }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
   return hex;
@@ -102,7 +140,8 @@ std::string fingerprint(const SweepSpec& spec,
 JobRow run_job(int64_t id, const JobRef& ref, const SweepSpec& spec,
                const std::vector<std::unique_ptr<PlacementModel>>& models,
                const std::vector<ModelRow>& rows,
-               const std::vector<std::vector<Eigen::Vector3d>>& clicks) {
+               const std::vector<std::vector<Eigen::Vector3d>>& clicks,
+               const std::vector<PlacementOptions>& object_place) {
   JobRow row;
   row.id = id;
   row.object = ref.object;
@@ -126,7 +165,8 @@ JobRow run_job(int64_t id, const JobRef& ref, const SweepSpec& spec,
     return row;
   }
   try {
-    const PlacementResult r = place(*models[o], *models[e], row.p_WClick, spec.place);
+    const PlacementResult r =
+        place(*models[o], *models[e], row.p_WClick, object_place[size_t(ref.object)]);
     row.placements = int64_t(r.placements.size());
     row.has_best = !r.placements.empty();
     if (row.has_best) {
@@ -143,6 +183,18 @@ JobRow run_job(int64_t id, const JobRef& ref, const SweepSpec& spec,
 }
 
 }  // namespace
+
+std::vector<SweepModel> sweep_models(const std::vector<std::string>& sources,
+                                     const LoadOptions& load) {
+  std::vector<SweepModel> out;
+  for (const std::string& source : sources) {
+    SweepModel m;
+    m.source = source;
+    m.load = load;
+    out.push_back(std::move(m));
+  }
+  return out;
+}
 
 std::vector<std::string> expand_model_paths(const std::vector<std::string>& paths,
                                             bool folders_are_scenes) {
@@ -199,11 +251,14 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
     const bool object = i < n_objects;
     row.id = int32_t(object ? i : i - n_objects);
     row.role = object ? "object" : "env";
-    row.source = object ? spec.objects[i] : spec.envs[i - n_objects];
+    const SweepModel& source = object ? spec.objects[i] : spec.envs[i - n_objects];
+    row.source = source.source;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      models[i] = load_placement_model(row.source, object ? spec.object_load : spec.env_load,
-                                       spec.cache_dir);
+      models[i] = source.parts.empty()
+                      ? load_placement_model(source.source, source.load, spec.cache_dir)
+                      : prepare_placement_model(
+                            load_scene(source.parts, source.source, source.load), spec.cache_dir);
       const PlacementModel& m = *models[i];
       row.triangles = m.model().mesh.F.rows();
       row.clusters = int64_t(m.clusters().clusters.size());
@@ -220,6 +275,18 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
   summary.models = int64_t(n);
   for (const ModelRow& row : rows) {
     summary.failed_models += row.error.empty() ? 0 : 1;
+  }
+
+  // each object's query options: the sweep's, with its own contacts and grasp
+  std::vector<PlacementOptions> object_place(n_objects, spec.place);
+  for (size_t o = 0; o < n_objects; ++o) {
+    const SweepModel& m = spec.objects[o];
+    if (!m.contact_points_O.empty()) {
+      object_place[o].contact_points_O = m.contact_points_O;
+    }
+    if (m.X_OT && object_place[o].reach) {
+      object_place[o].reach->X_OT = m.X_OT;
+    }
   }
 
   // the clicks of each environment, and the jobs in their fixed order
@@ -265,7 +332,7 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
     std::vector<JobRow> batch(count);
     tbb::parallel_for(size_t(0), count, [&](size_t k) {
       const int64_t id = pending[first + k];
-      batch[k] = run_job(id, jobs[size_t(id)], spec, models, rows, clicks);
+      batch[k] = run_job(id, jobs[size_t(id)], spec, models, rows, clicks, object_place);
     });
     store.put_jobs(batch);
     for (const JobRow& row : batch) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,11 +18,28 @@
 
 namespace plinth {
 
+/// A model of a sweep and what is particular to it.
+struct SweepModel {
+  /// A file, a folder (as one scene of parts) or a gen: model; for a composed scene, its name.
+  std::string source;
+  /// When not empty: the model is the scene composed of these parts (load_scene).
+  std::vector<ScenePart> parts;
+  LoadOptions load;
+  /// Objects: points on the object (frame O) whose clusters are its only contact candidates
+  /// (empty: the sweep's, PlacementOptions::contact_points_O).
+  std::vector<Eigen::Vector3d> contact_points_O;
+  /// Objects: the tool's pose in O while the robot holds it (unset: the robot's grasp).
+  std::optional<Eigen::Isometry3d> X_OT;
+};
+
+/// The sweep models of `sources`, each with the load options `load`.
+std::vector<SweepModel> sweep_models(const std::vector<std::string>& sources,
+                                     const LoadOptions& load = {});
+
 /// What a sweep runs.
 struct SweepSpec {
-  std::vector<std::string> objects, envs;  ///< model sources (files, folders as scenes, gen:)
+  std::vector<SweepModel> objects, envs;
   ClickSet clicks;
-  LoadOptions object_load, env_load;
   PlacementOptions place;
   std::filesystem::path cache_dir;  ///< clusters; empty: none
   int batch = 64;                   ///< jobs per committed transaction

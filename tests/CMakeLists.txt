@@ -22,6 +22,7 @@ add_executable(plinth_tests
   engine/repair_test.cpp
   engine/scene_export_test.cpp
   engine/shared_datasets_test.cpp
+  engine/sweep_spec_file_test.cpp
   engine/sweep_test.cpp
   engine/validation_test.cpp
   kernels/arm_chain_test.cpp
@@ -56,7 +57,9 @@ target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main TBB::
 target_compile_definitions(plinth_tests PRIVATE
   PLINTH_BINARY="$<TARGET_FILE:plinth>"
   PLINTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  PLINTH_ROBOTS="${PROJECT_SOURCE_DIR}/datasets/robots")
+  PLINTH_ROBOTS="${PROJECT_SOURCE_DIR}/datasets/robots"
+  PLINTH_SWEEPS="${PROJECT_SOURCE_DIR}/datasets/sweeps"
+  PLINTH_README="${PROJECT_SOURCE_DIR}/README.md")
 if(MPI_CXX_FOUND)
   target_compile_definitions(plinth_tests PRIVATE PLINTH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -33,8 +34,10 @@
 #include "engine/render.h"
 #include "engine/result_store.h"
 #include "engine/robot.h"
+#include "engine/robot_setup.h"
 #include "engine/scene_export.h"
 #include "engine/sweep.h"
+#include "engine/sweep_spec_file.h"
 #include "engine/validation.h"
 
 namespace {
@@ -174,6 +177,17 @@ int run_reach_map(const plinth::ReachMapSource& source, const std::string& inspe
     plinth::write_file_atomically(json_path, j.dump(2) + "\n");
   }
   return 0;
+}
+
+// --shard K/N, 1 <= K <= N, into the spec's 0-based shard
+void parse_shard(const std::string& text, plinth::SweepSpec& spec) {
+  int k = 0, n = 0;
+  if (text.find('/') == std::string::npos || std::sscanf(text.c_str(), "%d/%d", &k, &n) != 2 ||
+      k < 1 || k > n || std::to_string(k) + "/" + std::to_string(n) != text) {
+    throw std::invalid_argument("--shard takes K/N with 1 <= K <= N: " + text);
+  }
+  spec.shard = k - 1;
+  spec.shards = n;
 }
 
 }  // namespace
@@ -470,25 +484,25 @@ int main(int argc, char** argv) {
       "jobs split across the N ranks (each its own store DB.rank-K-of-N, merged into DB)");
   plinth::SweepSpec sweep;
   std::vector<std::string> sweep_objects, sweep_envs;
-  std::string sweep_clicks = "random:16", sweep_db;
+  std::string sweep_clicks = "random:16", sweep_db, sweep_spec;
   int sweep_threads = 0;
-  sweep_cmd
-      ->add_option("--objects", sweep_objects,
-                   "Objects: model files, folders of them (searched recursively: a flat "
-                   "folder or the PSB's db/N/mN/mN.off), globs or gen:NAME")
-      ->required();
-  sweep_cmd
-      ->add_option("--envs", sweep_envs,
-                   "Environments: model files, folders as scenes of parts, globs or gen:NAME")
-      ->required();
+  sweep_cmd->add_option("SPEC", sweep_spec,
+                        "A YAML sweep spec (see the README's Sweep specs); without one, "
+                        "--objects and --envs say what to sweep");
+  sweep_cmd->add_option("--objects", sweep_objects,
+                        "Objects: model files, folders of them (searched recursively: a flat "
+                        "folder or the PSB's db/N/mN/mN.off), globs or gen:NAME");
+  sweep_cmd->add_option("--envs", sweep_envs,
+                        "Environments: model files, folders as scenes of parts, globs or gen:NAME");
   sweep_cmd
       ->add_option("--clicks", sweep_clicks,
                    "grid:SPACING (a grid across gravity, a click on each upward surface under "
                    "each grid point), random:N[:SEED] (N on upward faces, area-weighted) or "
                    "X,Y,Z[;X,Y,Z...]")
       ->capture_default_str();
-  sweep_cmd->add_option("--db", sweep_db, "The SQLite result store (created, or resumed)")
-      ->required();
+  sweep_cmd->add_option("--db", sweep_db,
+                        "The SQLite result store (created, or resumed; default: the spec's "
+                        "output.db)");
   sweep_cmd->add_option("--threads", sweep_threads, "Worker threads (default: every core)")
       ->check(CLI::Range(1, 1024));
   sweep_cmd->add_option("--batch", sweep.batch, "Jobs per committed transaction")
@@ -505,7 +519,8 @@ int main(int argc, char** argv) {
                       "Test every candidate (the store keeps the best and the count)");
   sweep_cmd->add_flag("--no-clearance{false}", sweep.place.clearance,
                       "Skip the clearance distance (the costliest step of a job)");
-  add_object_env_options(sweep_cmd, sweep.object_load, sweep.env_load, cache_dir, "objects' ",
+  plinth::LoadOptions sweep_object_load, sweep_env_load;
+  add_object_env_options(sweep_cmd, sweep_object_load, sweep_env_load, cache_dir, "objects' ",
                          "environments' ");
   double sweep_longest_side = 0;
   sweep_cmd
@@ -594,49 +609,10 @@ int main(int argc, char** argv) {
       place_options.gravity_W = Eigen::Vector3d(gravity[0], gravity[1], gravity[2]);
       place_options.min_tip_angle = tip_angle_deg * M_PI / 180;
       if (!robot_path.empty()) {
-        // the arm, its base and the grasp
-        plinth::ReachOptions r;
-        r.arm = std::make_shared<const plinth::ArmKinematics>(
-            plinth::read_arm_chain(robot_path, base_link, tool_link));
-        if (!robot_base.empty() && robot_base.size() != 3 && robot_base.size() != 4) {
-          throw std::invalid_argument("--base takes X,Y,Z or X,Y,Z,YAW: " +
-                                      std::to_string(robot_base.size()) + " numbers given");
-        }
-        if (!robot_base.empty()) {
-          r.X_WB.translation() = Eigen::Vector3d(robot_base[0], robot_base[1], robot_base[2]);
-          if (robot_base.size() == 4) {
-            r.X_WB.linear() =
-                Eigen::AngleAxisd(robot_base[3] * M_PI / 180, Eigen::Vector3d::UnitZ())
-                    .toRotationMatrix();
-          }
-        }
-        if (!grasp.empty()) {
-          if (grasp.size() != 6) {
-            throw std::invalid_argument("--grasp takes X,Y,Z,ROLL,PITCH,YAW: " +
-                                        std::to_string(grasp.size()) + " numbers given");
-          }
-          Eigen::Isometry3d X_OT = Eigen::Isometry3d::Identity();
-          X_OT.translation() = Eigen::Vector3d(grasp[0], grasp[1], grasp[2]);
-          X_OT.linear() = (Eigen::AngleAxisd(grasp[5] * M_PI / 180, Eigen::Vector3d::UnitZ()) *
-                           Eigen::AngleAxisd(grasp[4] * M_PI / 180, Eigen::Vector3d::UnitY()) *
-                           Eigen::AngleAxisd(grasp[3] * M_PI / 180, Eigen::Vector3d::UnitX()))
-                              .toRotationMatrix();
-          r.X_OT = X_OT;
-        }
-        r.preplace_lift = preplace_lift;
-        if (!reach_map_path.empty()) {
-          // the reachability map: a file of the user's, or the default map from the cache
-          const plinth::ReachMapSource source{robot_path, base_link, tool_link, {}};
-          if (reach_map_path == "auto") {
-            plinth::CacheResult got;
-            r.map = std::make_shared<const plinth::ReachMap>(
-                plinth::cached_reach_map(source, cache_dir, got));
-          } else {
-            r.map = std::make_shared<const plinth::ReachMap>(
-                plinth::read_reach_map(reach_map_path, &source));
-          }
-        }
-        place_options.reach = r;
+        // the arm, its base, the grasp and the map
+        const plinth::RobotSetup robot{robot_path,    base_link,      tool_link, robot_base, grasp,
+                                       preplace_lift, reach_map_path, "--base",  "--grasp"};
+        place_options.reach = plinth::reach_options(robot, cache_dir);
       }
       if (!export_path.empty()) {
         plinth::check_export_format(export_path);
@@ -735,25 +711,47 @@ int main(int argc, char** argv) {
       std::cout << plinth::validation_text(objects, envs, report, max_failures);
       return 0;
     }
+    if (sweep_cmd->parsed() && !sweep_spec.empty()) {
+      // a spec file: it says what to sweep; the command line only where, how fast and which part
+      for (const CLI::Option* opt : sweep_cmd->get_options()) {
+        const std::string name = opt->get_name();
+        if (opt->count() > 0 &&
+            !std::set<std::string>{"SPEC", "--db", "--threads", "--shard", "--cache", "--help"}
+                 .count(name)) {
+          throw std::invalid_argument(name + " and a spec file: give it in " + sweep_spec);
+        }
+      }
+      plinth::SweepSpecFile file = plinth::read_sweep_spec(sweep_spec);
+      if (sweep_cmd->count("--cache") > 0) {
+        file.spec.cache_dir = cache_dir;
+      }
+      const std::string db = sweep_db.empty() ? file.db : sweep_db;
+      if (db.empty()) {
+        throw std::invalid_argument("plinth sweep needs --db FILE or output.db in " + sweep_spec);
+      }
+      file.spec.shard = sweep.shard;
+      file.spec.shards = sweep.shards;
+      if (!sweep_shard.empty()) {
+        parse_shard(sweep_shard, file.spec);
+      }
+      return plinth::run_sweep_command(
+          file.spec, db, sweep_threads > 0 ? sweep_threads : file.threads, {file.csv, file.jsonl});
+    }
     if (sweep_cmd->parsed()) {
+      if (sweep_objects.empty() || sweep_envs.empty() || sweep_db.empty()) {
+        throw std::invalid_argument(
+            "plinth sweep needs a SPEC file, or --objects, --envs and --db");
+      }
       // the objects' load options: the shared ones, their own scale
-      plinth::LoadOptions o = sweep.env_load;
-      o.scale = sweep.object_load.scale;
-      o.longest_side = sweep_longest_side > 0 ? sweep_longest_side : sweep.object_load.longest_side;
-      sweep.object_load = o;
-      sweep.objects = plinth::expand_model_paths(sweep_objects, false);
-      sweep.envs = plinth::expand_model_paths(sweep_envs, true);
+      plinth::LoadOptions o = sweep_env_load;
+      o.scale = sweep_object_load.scale;
+      o.longest_side = sweep_longest_side > 0 ? sweep_longest_side : sweep_object_load.longest_side;
+      sweep.objects = plinth::sweep_models(plinth::expand_model_paths(sweep_objects, false), o);
+      sweep.envs =
+          plinth::sweep_models(plinth::expand_model_paths(sweep_envs, true), sweep_env_load);
       sweep.clicks = plinth::parse_click_set(sweep_clicks);
       if (!sweep_shard.empty()) {
-        // K/N, 1 <= K <= N
-        const size_t slash = sweep_shard.find('/');
-        int k = 0, n = 0;
-        if (slash == std::string::npos || std::sscanf(sweep_shard.c_str(), "%d/%d", &k, &n) != 2 ||
-            k < 1 || k > n || std::to_string(k) + "/" + std::to_string(n) != sweep_shard) {
-          throw std::invalid_argument("--shard takes K/N with 1 <= K <= N: " + sweep_shard);
-        }
-        sweep.shard = k - 1;
-        sweep.shards = n;
+        parse_shard(sweep_shard, sweep);
       }
       sweep.cache_dir = cache_dir;
       return plinth::run_sweep_command(sweep, sweep_db, sweep_threads);

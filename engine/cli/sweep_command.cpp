@@ -9,11 +9,13 @@
 #include <cstdio>
 #include <exception>
 #include <optional>
+#include <sstream>
 #include <thread>
 #include <vector>
 
 #include "engine/cli/mpi_world.h"
 #include "engine/error.h"
+#include "engine/file_bytes.h"
 #include "engine/result_store.h"
 
 namespace plinth {
@@ -64,8 +66,23 @@ std::optional<tbb::global_control> thread_limit(int threads, int ranks_here) {
       std::in_place, tbb::global_control::max_allowed_parallelism, size_t(n));
 }
 
+// the jobs table of the complete store `db` to the export files
+void export_jobs(const std::string& db, const SweepExports& exports) {
+  for (const auto& [path, jsonl] :
+       {std::pair<std::string, bool>{exports.csv, false}, {exports.jsonl, true}}) {
+    if (path.empty()) {
+      continue;
+    }
+    std::ostringstream out;
+    export_store(db, "jobs", jsonl, out);
+    write_file_atomically(path, out.str());
+    std::printf("exported     %s\n", path.c_str());
+  }
+}
+
 // one rank of an MPI sweep: its shard into its own store, then rank 1 merges every rank's
-int run_rank(SweepSpec spec, const std::string& db, int threads, const MpiWorld& world) {
+int run_rank(SweepSpec spec, const std::string& db, int threads, const SweepExports& exports,
+             const MpiWorld& world) {
   if (spec.shards > 1) {
     throw std::invalid_argument(
         "--shard and mpirun both split the jobs: give --shard to single processes only");
@@ -127,7 +144,11 @@ int run_rank(SweepSpec spec, const std::string& db, int threads, const MpiWorld&
   print_summary(spec, s, db, ", " + std::to_string(world.size()) + " MPI ranks");
   std::printf("merged       %zu rank stores (%s.rank-*): %lld of %lld jobs\n", parts.size(),
               db.c_str(), static_cast<long long>(merged.rows), static_cast<long long>(merged.jobs));
-  return merged.rows == merged.jobs ? 0 : 1;
+  if (merged.rows != merged.jobs) {
+    return 1;
+  }
+  export_jobs(db, exports);
+  return 0;
 }
 
 }  // namespace
@@ -136,12 +157,13 @@ std::string rank_store_path(const std::string& db, int rank, int ranks) {
   return db + ".rank-" + std::to_string(rank + 1) + "-of-" + std::to_string(ranks);
 }
 
-int run_sweep_command(SweepSpec spec, const std::string& db, int threads) {
+int run_sweep_command(SweepSpec spec, const std::string& db, int threads,
+                      const SweepExports& exports) {
   // launched as ranks: split the jobs among them
   if (launched_as_mpi_rank()) {
     const MpiWorld world;
     if (world.size() > 1) {
-      return run_rank(std::move(spec), db, threads, world);
+      return run_rank(std::move(spec), db, threads, exports, world);
     }
   }
   // else one process (the whole sweep or one shard)
@@ -153,6 +175,12 @@ int run_sweep_command(SweepSpec spec, const std::string& db, int threads) {
                                       std::to_string(spec.shards) + ": " + std::to_string(s.jobs)
                                 : "";
   print_summary(spec, s, db, split);
+  // the exports: of the whole sweep only
+  if (spec.shards > 1 && !(exports.csv.empty() && exports.jsonl.empty())) {
+    std::printf("exports      skipped for a shard: plinth export the merged store\n");
+  } else {
+    export_jobs(db, exports);
+  }
   return 0;
 }
 

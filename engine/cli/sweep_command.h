@@ -12,12 +12,19 @@ namespace plinth {
 /// K 1-based.
 std::string rank_store_path(const std::string& db, int rank, int ranks);
 
+/// Files a complete sweep's jobs table is exported to ("": none).
+struct SweepExports {
+  std::string csv, jsonl;
+};
+
 /// Run `spec` into the store `db` on `threads` worker threads (0: every core, or under MPI the
 /// cores of this machine shared among its ranks), reporting progress on standard error (a live
 /// line on a terminal, a line every 10 s otherwise) and a summary on standard output. Launched by
 /// mpirun as N ranks, rank K runs shard K of N into its own store and rank 1 merges them into
-/// `db` when all succeeded. Returns the exit code; throws as run_sweep does, and InputError
-/// naming a rank's store.
-int run_sweep_command(SweepSpec spec, const std::string& db, int threads);
+/// `db` when all succeeded. A complete store (of the whole sweep) is then exported to
+/// `exports`. Returns the exit code; throws as run_sweep does, and InputError naming a rank's
+/// store.
+int run_sweep_command(SweepSpec spec, const std::string& db, int threads,
+                      const SweepExports& exports = {});
 
 }  // namespace plinth

@@ -57,5 +57,32 @@ TEST(ClickSets, AGridClicksEveryShelfLevelAndNothingUnderABoard) {
   EXPECT_NE(a, b);
 }
 
+TEST(ClickSets, AGridRegionKeepsOnlyTheClicksInsideIt) {
+  const auto shelf = load_placement_model("gen:shelf");
+  ClickSet set = parse_click_set("grid:0.05");
+  const auto all = clicks_for(*shelf, set, Eigen::Vector3d(0, 0, -1), 0);
+  // a box around the lower half of the shelf, across and up
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (const Eigen::Vector3d& p : all) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double mid_x = 0.5 * (lo.x() + hi.x()), mid_z = 0.5 * (lo.z() + hi.z());
+  set.region = Eigen::AlignedBox3d(Eigen::Vector3d(lo.x() - 1, lo.y() - 1, lo.z() - 1),
+                                   Eigen::Vector3d(mid_x, hi.y() + 1, mid_z));
+  const auto some = clicks_for(*shelf, set, Eigen::Vector3d(0, 0, -1), 0);
+  ASSERT_FALSE(some.empty());
+  EXPECT_LT(some.size(), all.size() / 2);
+  for (const Eigen::Vector3d& p : some) {
+    EXPECT_LE(p.x(), mid_x);
+    EXPECT_LE(p.z(), mid_z);
+  }
+  // the region is part of the set's fingerprint
+  EXPECT_NE(click_set_text(set), click_set_text(parse_click_set("grid:0.05")));
+  // a region off the environment: no clicks
+  set.region = Eigen::AlignedBox3d(Eigen::Vector3d(10, 10, 10), Eigen::Vector3d(11, 11, 11));
+  EXPECT_TRUE(clicks_for(*shelf, set, Eigen::Vector3d(0, 0, -1), 0).empty());
+}
+
 }  // namespace
 }  // namespace plinth

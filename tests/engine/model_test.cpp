@@ -47,6 +47,32 @@ TEST(LoadModel, OffCubeIsClosedWithItsVolume) {
   EXPECT_EQ(m.mesh.face_source[11], 5);
 }
 
+TEST(LoadModel, ASceneOfPosedPartsIsOneModel) {
+  const std::string cube = test::write_file("cube.off", kCubeOff);
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  X_WP.translation() = Eigen::Vector3d(5, 0, 0);
+  X_WP.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Model one = load_model(cube);
+  const Model scene = load_scene({{cube, Eigen::Isometry3d::Identity(), 1.0}, {cube, X_WP, 2.0}},
+                                 "two cubes", LoadOptions{.parts = PartMode::kKeep});
+  EXPECT_EQ(scene.source, "two cubes");
+  EXPECT_EQ(scene.stats.triangles, 2 * one.stats.triangles);
+  EXPECT_EQ(scene.stats.components, 2);
+  // the second cube doubled, turned and moved: its box is [5-2*ymax, 5-2*ymin] in x
+  EXPECT_NEAR(scene.stats.bbox_max.x(), 5 - 2 * one.stats.bbox_min.y(), 1e-12);
+  EXPECT_NEAR(scene.stats.bbox_max.z(), 2 * one.stats.bbox_max.z(), 1e-12);
+  EXPECT_NEAR(scene.stats.area, 5 * one.stats.area, 1e-9);
+  // a part that cannot be read is named; a scene without parts is its name's error
+  try {
+    load_scene({{cube, {}, 1.0}, {(test::temp_dir() / "none.off").string(), {}, 1.0}}, "s");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.file(), ::testing::HasSubstr("none.off"));
+  }
+  EXPECT_THROW(load_scene({}, "empty"), InputError);
+  EXPECT_THROW(load_scene({{cube, {}, -1.0}}, "s"), InputError);
+}
+
 TEST(LoadModel, ScaleAndLongestSide) {
   const std::string path = test::write_file("cube.off", kCubeOff);
   LoadOptions o;

@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 // three objects (one that is not there) on a table and a shelf, a grid of clicks
 SweepSpec small_sweep() {
   SweepSpec spec;
-  spec.objects = {"gen:cube", "gen:mug", (test::temp_dir() / "missing.off").string()};
-  spec.envs = {"gen:table", "gen:shelf"};
+  spec.objects = sweep_models({"gen:cube", "gen:mug", (test::temp_dir() / "missing.off").string()});
+  spec.envs = sweep_models({"gen:table", "gen:shelf"});
   spec.clicks = parse_click_set("grid:0.25");
   spec.place.clearance = false;
   spec.batch = 8;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -446,6 +447,94 @@ TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
   EXPECT_EQ(plinth(args + joined + " --shard 3/2").code, 2);
   EXPECT_EQ(plinth("sweep --objects gen:cube --envs gen:table --clicks grid:x --db " + killed).code,
             2);
+}
+
+// a sweep from a spec file: its outputs, its composed scene and region, and the same store as
+// the same sweep given by options
+TEST(Cli, SweepFromASpecFile) {
+  const std::string spec = test::write_file("sweep.yaml", R"(
+objects: [gen:cube, gen:mug]
+environments:
+  - gen:table
+  - name: two tables
+    scene:
+      - {path: gen:table}
+      - {path: gen:table, pose: [2, 0, 0, 90]}
+clicks: grid:0.2
+placement: {clearance: false}
+output: {db: out.db, jsonl: out.jsonl, csv: out.csv}
+)");
+  const CliRun run = plinth("sweep " + spec);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const std::filesystem::path dir = test::temp_dir();
+  EXPECT_TRUE(std::filesystem::exists(dir / "out.db"));
+  EXPECT_THAT(run.out, HasSubstr("exported     " + (dir / "out.jsonl").string()));
+  // one JSON line per job; the two-table scene has clicks on both tables
+  std::ifstream jsonl(dir / "out.jsonl");
+  std::map<int, int> jobs_per_env;
+  int lines = 0, on_first = 0, on_second = 0;
+  for (std::string line; std::getline(jsonl, line); ++lines) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    ++jobs_per_env[j["env"].get<int>()];
+    if (j["env"] == 1) {
+      const double x = j["click_x"].get<double>();
+      on_first += x < 0.8 ? 1 : 0;
+      on_second += x > 1.2 ? 1 : 0;
+    }
+  }
+  ASSERT_EQ(jobs_per_env.size(), 2u);
+  EXPECT_GT(jobs_per_env[0], 10);
+  EXPECT_GT(on_first, jobs_per_env[0] / 2);
+  EXPECT_GT(on_second, jobs_per_env[0] / 2);
+  EXPECT_EQ(on_first + on_second, jobs_per_env[1]);
+  std::ifstream csv(dir / "out.csv");
+  int csv_lines = 0;
+  for (std::string line; std::getline(csv, line);) {
+    ++csv_lines;
+  }
+  EXPECT_EQ(csv_lines, lines + 1);
+  // the same sweep by options, on the spec's store: nothing left to run
+  const CliRun flags = plinth(
+      "sweep --objects gen:cube gen:mug --envs gen:table --clicks grid:0.2 --no-clearance --db " +
+      (dir / "one.db").string());
+  ASSERT_EQ(flags.code, 0) << flags.err;
+  const std::string one_table = test::write_file("one.yaml", R"(
+objects: [gen:cube, gen:mug]
+environments: [gen:table]
+clicks: grid:0.2
+placement: {clearance: false}
+)");
+  const CliRun resumed = plinth("sweep " + one_table + " --db " + (dir / "one.db").string());
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_THAT(resumed.out, HasSubstr("ran          0 (" + std::to_string(jobs_per_env[0])));
+  // a region: only the clicks inside it
+  const std::string region = test::write_file("region.yaml", R"(
+objects: [gen:cube]
+environments: [gen:table]
+clicks: {grid: 0.2, region: {min: [0, -1, 0], max: [1, 1, 2]}}
+placement: {clearance: false}
+output: {db: region.db, jsonl: region.jsonl}
+)");
+  ASSERT_EQ(plinth("sweep " + region).code, 0);
+  std::ifstream in_region(dir / "region.jsonl");
+  int region_jobs = 0;
+  for (std::string line; std::getline(in_region, line); ++region_jobs) {
+    EXPECT_GE(nlohmann::json::parse(line)["click_x"].get<double>(), 0);
+  }
+  EXPECT_GT(region_jobs, 2);
+  EXPECT_LT(region_jobs, jobs_per_env[0] / 2 + 3);
+  // errors: a bad key, options beside a spec, no store
+  const std::string bad =
+      test::write_file("bad.yaml", "objects: [gen:cube]\nenvironments: [gen:table]\nclick: x\n");
+  const CliRun bad_key = plinth("sweep " + bad + " --db x.db");
+  EXPECT_EQ(bad_key.code, 2);
+  EXPECT_THAT(bad_key.err, HasSubstr(bad + ": click: unknown key"));
+  const CliRun both = plinth("sweep " + one_table + " --objects gen:box --db x.db");
+  EXPECT_EQ(both.code, 2);
+  EXPECT_THAT(both.err, HasSubstr("--objects and a spec file"));
+  const CliRun no_db = plinth("sweep " + one_table);
+  EXPECT_EQ(no_db.code, 2);
+  EXPECT_THAT(no_db.err, HasSubstr("needs --db FILE or output.db"));
 }
 
 // the same sweep on 1 thread, on 2 threads and as 2 MPI ranks: the same store, times aside
