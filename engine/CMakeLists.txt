@@ -12,6 +12,7 @@ add_library(plinth_engine STATIC
   placement.cpp
   placement_summary.cpp
   process_memory.cpp
+  psb_classes.cpp
   read_assimp.cpp
   read_off.cpp
   read_pcd.cpp

@@ -15,7 +15,7 @@ namespace {
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS sweep (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS models (
-  role TEXT NOT NULL, id INTEGER NOT NULL, source TEXT NOT NULL, triangles INTEGER,
+  role TEXT NOT NULL, id INTEGER NOT NULL, source TEXT NOT NULL, class TEXT, triangles INTEGER,
   clusters INTEGER, load_s REAL, cluster_s REAL, cache TEXT, repairs TEXT, error TEXT,
   PRIMARY KEY (role, id));
 CREATE TABLE IF NOT EXISTS jobs (
@@ -155,8 +155,8 @@ void ResultStore::put_models(const std::vector<ModelRow>& models) {
   exec("BEGIN");
   Statement put(db_,
                 "INSERT OR REPLACE INTO models (id, role, source, triangles, clusters, load_s, "
-                "cluster_s, cache, repairs, error) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
-                "?10)",
+                "cluster_s, cache, repairs, error, class) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
+                "?9, ?10, ?11)",
                 path_);
   for (const ModelRow& m : models) {
     sqlite3_reset(put.s);
@@ -173,6 +173,11 @@ void ResultStore::put_models(const std::vector<ModelRow>& models) {
       sqlite3_bind_null(put.s, 10);
     } else {
       bind_text(put.s, 10, m.error);
+    }
+    if (m.model_class.empty()) {
+      sqlite3_bind_null(put.s, 11);
+    } else {
+      bind_text(put.s, 11, m.model_class);
     }
     if (sqlite3_step(put.s) != SQLITE_DONE) {
       const std::string why = sqlite3_errmsg(db_);

@@ -22,6 +22,7 @@ struct ModelRow {
   int32_t id = 0;
   std::string role;  ///< "object" or "env"
   std::string source;
+  std::string model_class;  ///< the benchmark class (psb_class; "" when none)
   int64_t triangles = 0;
   int64_t clusters = 0;
   double load_s = 0;     ///< reading, repair and measurement

@@ -12,6 +12,7 @@
 #include "engine/error.h"
 #include "engine/file_bytes.h"
 #include "engine/model_summary.h"
+#include "engine/psb_classes.h"
 
 namespace plinth {
 namespace {
@@ -255,6 +256,7 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
     row.source = source.source;
     const auto t0 = std::chrono::steady_clock::now();
     try {
+      row.model_class = source.parts.empty() ? psb_class(source.source) : "";
       models[i] = source.parts.empty()
                       ? load_placement_model(source.source, source.load, spec.cache_dir)
                       : prepare_placement_model(

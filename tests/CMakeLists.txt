@@ -2,6 +2,7 @@
 # One binary; ctest runs each test on its own (gtest_discover_tests).
 include(GoogleTest)
 add_executable(plinth_tests
+  datasets/fetch_psb_test.cpp
   datasets/generated/generated_models_test.cpp
   engine/cli/main_test.cpp
   engine/click_sets_test.cpp
@@ -10,6 +11,7 @@ add_executable(plinth_tests
   engine/model_test.cpp
   engine/physics_referee_test.cpp
   engine/placement_test.cpp
+  engine/psb_classes_test.cpp
   engine/read_assimp_test.cpp
   engine/read_off_test.cpp
   engine/read_pcd_test.cpp
@@ -59,6 +61,7 @@ target_compile_definitions(plinth_tests PRIVATE
   PLINTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PLINTH_ROBOTS="${PROJECT_SOURCE_DIR}/datasets/robots"
   PLINTH_SWEEPS="${PROJECT_SOURCE_DIR}/datasets/sweeps"
+  PLINTH_DATASETS_SOURCE="${PROJECT_SOURCE_DIR}/datasets"
   PLINTH_README="${PROJECT_SOURCE_DIR}/README.md")
 if(MPI_CXX_FOUND)
   target_compile_definitions(plinth_tests PRIVATE PLINTH_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -53,8 +53,10 @@ TEST(LoadModel, ASceneOfPosedPartsIsOneModel) {
   X_WP.translation() = Eigen::Vector3d(5, 0, 0);
   X_WP.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Model one = load_model(cube);
+  LoadOptions keep;
+  keep.parts = PartMode::kKeep;
   const Model scene = load_scene({{cube, Eigen::Isometry3d::Identity(), 1.0}, {cube, X_WP, 2.0}},
-                                 "two cubes", LoadOptions{.parts = PartMode::kKeep});
+                                 "two cubes", keep);
   EXPECT_EQ(scene.source, "two cubes");
   EXPECT_EQ(scene.stats.triangles, 2 * one.stats.triangles);
   EXPECT_EQ(scene.stats.components, 2);
