@@ -18,6 +18,7 @@
 #include "kernels/face_components.h"
 #include "kernels/polygon_margin.h"
 #include "kernels/settle_support.h"
+#include "kernels/slab_section.h"
 
 namespace plinth {
 
@@ -176,6 +177,30 @@ const std::vector<SurfaceSample>& PlacementModel::samples(int32_t c) const {
         cluster_samples(model_.mesh.V, hull_, facet_triangles_[f], plane(c), spacing, 96, 1e-6);
   });
   return facet_samples_[f];
+}
+
+std::vector<Eigen::Vector2d> PlacementModel::slab_hull(int32_t c, double half_width) const {
+  // kept for one half-width
+  {
+    const std::lock_guard<std::mutex> lock(slab_mutex_);
+    if (slab_half_width_ < 0) {
+      slab_half_width_ = half_width;
+    }
+    if (half_width == slab_half_width_) {
+      const auto it = slab_hulls_.find(c);
+      if (it != slab_hulls_.end()) {
+        return it->second;
+      }
+    }
+  }
+  // the hull of the surface's section by the slab, made outside the lock
+  std::vector<Eigen::Vector2d> hull =
+      convex_hull_2d(slab_section_points(model_.mesh.V, model_.mesh.F, plane(c), half_width));
+  const std::lock_guard<std::mutex> lock(slab_mutex_);
+  if (half_width == slab_half_width_) {
+    slab_hulls_.emplace(c, hull);
+  }
+  return hull;
 }
 
 bool PlacementModel::inside_solid(const Eigen::Vector3d& p) const {
@@ -345,6 +370,38 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const Eigen::Isometry3d X_OW = X_WO.inverse();
   const InclusionRule rule = inclusion_rule(o.convexity, e.convexity, options.full_support);
   const double h = options.ray_window;
+
+  // where the gravity line through the CoG meets the common plane (behind it: hanging), in the
+  // environment cluster's coordinates
+  const Eigen::Vector3d g_W = -up_W;
+  const Eigen::Vector3d p_WG = X_WO * object.model().centroid();
+  const double t = (c.p_WT - p_WG).dot(n_E) / g_W.dot(n_E);
+  const Eigen::Vector3d d_Q = p_WG + t * g_W - e.p_MC;
+  const Eigen::Vector2d q_E(d_Q.dot(e.u_M), d_Q.dot(e.w_M));
+  const auto to_env = [&](const Eigen::Vector3d& p_W) {
+    const Eigen::Vector3d d = p_W - e.p_MC;
+    return Eigen::Vector2d(d.dot(e.u_M), d.dot(e.w_M));
+  };
+
+  // stability, bounded before any ray: the support lies within the object's surface near the
+  // common plane, so a gravity line that misses that region's hull by the margin a rest needs
+  // (or the tipping angle) cannot stand, whatever the rays find (a hook is judged later)
+  if (options.stability_bound && (t >= 0 || o.convexity == Convexity::kConvex)) {
+    const PlaneFrame plane_c = object.plane(c.object_cluster);
+    std::vector<Eigen::Vector2d> region;
+    for (const Eigen::Vector2d& uw : object.slab_hull(c.object_cluster, h)) {
+      region.push_back(to_env(X_WO * (plane_c.origin + uw.x() * plane_c.u + uw.y() * plane_c.w)));
+    }
+    // (the object's plane faces the environment's: the hull turns the other way round there)
+    std::reverse(region.begin(), region.end());
+    constexpr double kSlack = 1e-6;  // metres: rounding between this bound and the rays'
+    const double bound = convex_polygon_margin(region, q_E) + kSlack;
+    if (bound < options.min_margin - 1e-9 ||
+        (t >= 0 && std::atan2(bound, t) < options.min_tip_angle)) {
+      out.rejected_by = PlacementTest::kStability;
+      return out;
+    }
+  }
 
   // the object cluster's samples on the common plane, in the environment cluster's coordinates
   std::vector<RaySample> samples;
@@ -634,14 +691,6 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     out.rejected_by = PlacementTest::kStability;
     return out;
   }
-
-  // where the gravity line through the CoG meets the common plane (behind it: hanging)
-  const Eigen::Vector3d g_W = -up_W;
-  const Eigen::Vector3d p_WG = X_WO * object.model().centroid();
-  const double t = (c.p_WT - p_WG).dot(n_E) / g_W.dot(n_E);
-  const Eigen::Vector3d p_WQ = p_WG + t * g_W;
-  const Eigen::Vector3d d_Q = p_WQ - e.p_MC;
-  const Eigen::Vector2d q_E(d_Q.dot(e.u_M), d_Q.dot(e.w_M));
 
   // the object rocks onto its lowest touching points about the gravity line
   // (kernels/settle_support), by the overlap of object and support on a modelled support, by

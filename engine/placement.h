@@ -12,6 +12,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/clusters.h"
@@ -71,6 +72,12 @@ class PlacementModel {
   /// first use.
   const std::vector<SurfaceSample>& samples(int32_t c) const;
 
+  /// The convex hull (counter-clockwise, in contact candidate c's plane coordinates u, w) of
+  /// the model's surface within `half_width` of c's plane: wherever a placement on c touches its
+  /// support lies in it, so a gravity line outside it by the margin a rest needs cannot stand.
+  /// Made on first use for the first half-width asked; others are computed at each call.
+  std::vector<Eigen::Vector2d> slab_hull(int32_t c, double half_width) const;
+
   /// The mesh's bounding box in its own frame.
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
 
@@ -108,6 +115,9 @@ class PlacementModel {
   int32_t components_ = 0;
   mutable std::unique_ptr<std::once_flag[]> sample_once_;
   mutable std::vector<std::vector<SurfaceSample>> samples_;
+  mutable std::mutex slab_mutex_;
+  mutable double slab_half_width_ = -1;  // of the hulls kept
+  mutable std::unordered_map<int32_t, std::vector<Eigen::Vector2d>> slab_hulls_;
   mutable std::mutex clearance_mutex_;
   mutable std::vector<std::array<std::unique_ptr<CollisionMesh>, 2>> clearance_;
 };
@@ -177,6 +187,10 @@ struct PlacementOptions {
   double min_facet_ratio = 1e-3;
   /// A contact point must lie within this distance of the object's surface, metres.
   double contact_tolerance = 0.01;
+  /// Reject, before any ray, the candidates whose gravity line misses the hull of the object's
+  /// surface near the common plane by the margin a rest needs (PlacementModel::slab_hull): the
+  /// same placements, found sooner. Off only to check that it changes no answer.
+  bool stability_bound = true;
   /// The robot that must reach each placement (after stability, before collision); unset: no
   /// reach test.
   std::optional<ReachOptions> reach;

@@ -48,6 +48,7 @@ add_executable(plinth_tests
   kernels/reach_map_test.cpp
   kernels/rigid_drop_test.cpp
   kernels/settle_support_test.cpp
+  kernels/slab_section_test.cpp
   kernels/spatial_partition_test.cpp
   kernels/union_find_test.cpp
   kernels/polygon_margin_test.cpp

@@ -458,7 +458,68 @@ TEST(Placement, AllCandidatesGiveTheSameAnswerOnOneOrTwoThreads) {
   }
 }
 
+// every candidate tested with and without the stability bound: the same placements, and the
+// bound spares rays
+void expect_bound_changes_no_answer(const PlacementModel& object, const PlacementModel& env,
+                                    const Eigen::Vector3d& p_WClick) {
+  PlacementOptions with, without;
+  with.all = without.all = true;
+  with.clearance = without.clearance = false;
+  without.stability_bound = false;
+  const PlacementResult a = place(object, env, p_WClick, with);
+  const PlacementResult b = place(object, env, p_WClick, without);
+  const std::string what = object.model().source + " on " + env.model().source;
+  ASSERT_EQ(a.placements.size(), b.placements.size()) << what;
+  for (size_t k = 0; k < a.placements.size(); ++k) {
+    EXPECT_EQ(a.placements[k].object_cluster, b.placements[k].object_cluster) << what;
+    EXPECT_EQ(a.placements[k].hull_facet, b.placements[k].hull_facet) << what;
+    EXPECT_TRUE(a.placements[k].X_WO.isApprox(b.placements[k].X_WO, 0.0)) << what;
+    EXPECT_EQ(a.placements[k].margin, b.placements[k].margin) << what;
+  }
+  EXPECT_EQ(a.candidates, b.candidates);
+  // (what the bound rejects, a later test would have: by stability, or earlier by inclusion)
+  const size_t stability = size_t(PlacementTest::kStability),
+               inclusion = size_t(PlacementTest::kInclusion);
+  EXPECT_EQ(a.rejected[stability] + a.rejected[inclusion],
+            b.rejected[stability] + b.rejected[inclusion])
+      << what;
+  EXPECT_LE(a.rays, b.rays) << what;
+}
+
+TEST(Placement, TheStabilityBoundChangesNoAnswer) {
+  const auto table = prepare("gen:table");
+  const auto bar = prepare("gen:bar_on_posts:bar=0.01,post=0.01");
+  const auto shelf = prepare("gen:shelf");
+  const auto l_shape = prepare("gen:l_shape");
+  const auto mug = prepare("gen:mug:handle_low=0.02,handle_high=0.09");
+  const auto figure = prepare("gen:four_legged");
+  expect_bound_changes_no_answer(*l_shape, *table, {0.0, 0.0, 0.75});
+  expect_bound_changes_no_answer(*figure, *table, {0.1, 0.05, 0.75});
+  expect_bound_changes_no_answer(*mug, *bar, {0.05, 0.0, 0.3});
+  expect_bound_changes_no_answer(*mug, *table, {0.2, 0.1, 0.75});
+  const Eigen::Vector3d p_WShelf = shelf->bounds().center();
+  expect_bound_changes_no_answer(*mug, *shelf, {p_WShelf.x(), p_WShelf.y(), 0.0});
+}
+
 // ---- real data (skipped where ../shared/datasets is absent) ----
+
+TEST(PlacementRealData, TheStabilityBoundChangesNoAnswerOnWebModels) {
+  const auto root = shared_datasets();
+  if (!root) {
+    GTEST_SKIP() << "shared datasets not found";
+  }
+  LoadOptions small;
+  small.longest_side = 0.2;
+  const auto shelf = prepare((*root / "scenes/morse/furnitures/Shelf_1.off").string());
+  const auto table = prepare("gen:table");
+  for (const char* name : {"psb/sword2.off", "psb/vase3.off", "psb/head1.off",
+                           "psb/desk_chair4.off", "ycb/025_mug.ply"}) {
+    const auto object = load_placement_model(
+        (*root / name).string(), std::string(name).rfind("psb", 0) == 0 ? small : LoadOptions{});
+    expect_bound_changes_no_answer(*object, *table, {0.0, 0.0, 0.75});
+    expect_bound_changes_no_answer(*object, *shelf, {5.170545, 2.766317, 0.379496});
+  }
+}
 
 TEST(PlacementRealData, TheYcbMugHangsByItsHandleOnAThinBar) {
   const auto root = shared_datasets();

@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The part of a triangle mesh within a slab about a plane, seen along the plane's normal: the
+// region where anything resting on that plane can touch the mesh.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "kernels/cluster_samples.h"
+#include "kernels/mesh_types.h"
+
+namespace plinth {
+
+/// The corners, in `plane`'s coordinates (along u and w about its origin), of the pieces of the
+/// #V by 3 positions V and #F by 3 triangles F that lie within `half_width` of the plane (along
+/// n): the vertices inside the slab and the points where edges cross its two faces. Their
+/// convex hull holds the projection of every surface point in the slab. Unordered, possibly
+/// repeated; empty when no triangle reaches the slab.
+std::vector<Eigen::Vector2d> slab_section_points(const MatX3d& V, const MatX3i& F,
+                                                 const PlaneFrame& plane, double half_width);
+
+}  // namespace plinth

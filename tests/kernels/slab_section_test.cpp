@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "kernels/slab_section.h"
+
+#include <gtest/gtest.h>
+
+#include "kernels/convex_hull_2d.h"
+
+namespace plinth {
+namespace {
+
+// the unit cube [0, 1]^3 as 12 triangles, outward
+void unit_cube(MatX3d& V, MatX3i& F) {
+  V.resize(8, 3);
+  V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1;
+  F.resize(12, 3);
+  F << 0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3,
+      0, 4, 3, 4, 7;
+}
+
+// the hull's area by the shoelace formula
+double area(const std::vector<Eigen::Vector2d>& hull) {
+  double a = 0;
+  for (size_t k = 0; k < hull.size(); ++k) {
+    const Eigen::Vector2d& p = hull[k];
+    const Eigen::Vector2d& q = hull[(k + 1) % hull.size()];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+TEST(SlabSection, ACubeCutThroughItsMiddleOrAtItsTopIsItsSquare) {
+  MatX3d V;
+  MatX3i F;
+  unit_cube(V, F);
+  PlaneFrame plane;
+  // through the middle: only edge crossings (no vertex within 0.1 of z = 0.5)
+  plane.origin = Eigen::Vector3d(0.5, 0.5, 0.5);
+  const auto middle = slab_section_points(V, F, plane, 0.1);
+  EXPECT_FALSE(middle.empty());
+  for (const Eigen::Vector2d& p : middle) {
+    EXPECT_LE(p.cwiseAbs().maxCoeff(), 0.5 + 1e-12);
+  }
+  EXPECT_NEAR(area(convex_hull_2d(middle)), 1.0, 1e-12);
+  // at the top: the top's corners and the crossings 0.1 below
+  plane.origin = Eigen::Vector3d(0.5, 0.5, 1.0);
+  EXPECT_NEAR(area(convex_hull_2d(slab_section_points(V, F, plane, 0.1))), 1.0, 1e-12);
+  // a tilted plane through a corner: a small triangle about it
+  plane.origin = Eigen::Vector3d(1, 1, 1);
+  plane.n = Eigen::Vector3d(1, 1, 1).normalized();
+  plane.u = Eigen::Vector3d(1, -1, 0).normalized();
+  plane.w = plane.n.cross(plane.u);
+  const auto corner = convex_hull_2d(slab_section_points(V, F, plane, 0.05));
+  EXPECT_GT(area(corner), 0);
+  EXPECT_LT(area(corner), 0.05);
+  // beyond the cube: nothing
+  plane.origin = Eigen::Vector3d(0.5, 0.5, 2.0);
+  plane.n = Eigen::Vector3d::UnitZ();
+  plane.u = Eigen::Vector3d::UnitX();
+  plane.w = Eigen::Vector3d::UnitY();
+  EXPECT_TRUE(slab_section_points(V, F, plane, 0.1).empty());
+}
+
+}  // namespace
+}  // namespace plinth
