@@ -81,6 +81,7 @@ std::string fingerprint(const SweepSpec& spec,
       if (m.X_OT) {
         f.add(m.X_OT->matrix().data(), 16 * sizeof(double));
       }
+      add_text(m.clicks ? click_set_text(*m.clicks) : "");
     }
   }
   for (const auto& m : models) {
@@ -295,7 +296,8 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
   std::vector<std::vector<Eigen::Vector3d>> clicks(spec.envs.size());
   tbb::parallel_for(size_t(0), spec.envs.size(), [&](size_t e) {
     if (models[n_objects + e]) {
-      clicks[e] = clicks_for(*models[n_objects + e], spec.clicks, spec.place.gravity_W, int(e));
+      const ClickSet& set = spec.envs[e].clicks ? *spec.envs[e].clicks : spec.clicks;
+      clicks[e] = clicks_for(*models[n_objects + e], set, spec.place.gravity_W, int(e));
     }
   });
   std::vector<JobRef> jobs;

@@ -30,6 +30,8 @@ struct SweepModel {
   std::vector<Eigen::Vector3d> contact_points_O;
   /// Objects: the tool's pose in O while the robot holds it (unset: the robot's grasp).
   std::optional<Eigen::Isometry3d> X_OT;
+  /// Environments: its own clicks (unset: the sweep's).
+  std::optional<ClickSet> clicks;
 };
 
 /// The sweep models of `sources`, each with the load options `load`.

@@ -236,6 +236,8 @@ std::vector<SweepModel> read_objects(const SpecReader& r, const YAML::Node& list
   return out;
 }
 
+ClickSet read_clicks(const SpecReader& r, const YAML::Node& node, const std::string& key);
+
 // the environments: paths (a folder is one scene), or maps: a path with a scale, or a scene
 // composed of posed parts
 std::vector<SweepModel> read_envs(const SpecReader& r, const YAML::Node& list,
@@ -253,7 +255,10 @@ std::vector<SweepModel> read_envs(const SpecReader& r, const YAML::Node& list,
     if (node.IsScalar()) {
       source = r.path(node, key);
     } else {
-      r.keys(node, key, {"path", "scale", "longest_side", "name", "scene"});
+      r.keys(node, key, {"path", "scale", "longest_side", "name", "scene", "clicks"});
+      if (node["clicks"]) {
+        base.clicks = read_clicks(r, node["clicks"], key + ".clicks");
+      }
       read_scale(r, node, key, base.load);
       if (node["path"] && node["scene"]) {
         r.fail(key, "give a path or a scene, not both");
@@ -309,58 +314,58 @@ std::vector<SweepModel> read_envs(const SpecReader& r, const YAML::Node& list,
 
 // the clicks: the command line's text, or a map (grid with a region, random with a seed,
 // points)
-ClickSet read_clicks(const SpecReader& r, const YAML::Node& node) {
+ClickSet read_clicks(const SpecReader& r, const YAML::Node& node, const std::string& key) {
   if (node.IsScalar()) {
     try {
       return parse_click_set(node.Scalar());
     } catch (const std::invalid_argument& e) {
-      r.fail("clicks", e.what());
+      r.fail(key, e.what());
     }
   }
-  r.keys(node, "clicks", {"grid", "region", "random", "seed", "points", "max_slope"});
+  r.keys(node, key, {"grid", "region", "random", "seed", "points", "max_slope"});
   const int kinds = int(bool(node["grid"])) + int(bool(node["random"])) + int(bool(node["points"]));
   if (kinds != 1) {
-    r.fail("clicks", "give one of grid, random or points");
+    r.fail(key, "give one of grid, random or points");
   }
   ClickSet set;
   if (node["grid"]) {
     set.kind = ClickSet::Kind::kGrid;
-    set.spacing = r.positive(node["grid"], "clicks.grid");
+    set.spacing = r.positive(node["grid"], key + ".grid");
     if (set.spacing < 1e-3) {
-      r.fail("clicks.grid", "the spacing must be at least 1 mm");
+      r.fail(key + ".grid", "the spacing must be at least 1 mm");
     }
   } else if (node["random"]) {
     set.kind = ClickSet::Kind::kRandom;
-    set.count = int(r.whole(node["random"], "clicks.random", 1, 1000000));
+    set.count = int(r.whole(node["random"], key + ".random", 1, 1000000));
   } else {
     set.kind = ClickSet::Kind::kPoints;
-    set.points = r.points(node["points"], "clicks.points");
+    set.points = r.points(node["points"], key + ".points");
   }
   if (node["seed"]) {
     if (!node["random"]) {
-      r.fail("clicks.seed", "seeds random clicks only");
+      r.fail(key + ".seed", "seeds random clicks only");
     }
-    set.seed = uint64_t(r.whole(node["seed"], "clicks.seed", 0, int64_t(1) << 53));
+    set.seed = uint64_t(r.whole(node["seed"], key + ".seed", 0, int64_t(1) << 53));
   }
   if (node["region"]) {
     if (!node["grid"]) {
-      r.fail("clicks.region", "bounds a grid only");
+      r.fail(key + ".region", "bounds a grid only");
     }
-    r.keys(node["region"], "clicks.region", {"min", "max"});
+    r.keys(node["region"], key + ".region", {"min", "max"});
     if (!node["region"]["min"] || !node["region"]["max"]) {
-      r.fail("clicks.region", "needs min and max");
+      r.fail(key + ".region", "needs min and max");
     }
-    const Eigen::Vector3d lo = r.point(node["region"]["min"], "clicks.region.min"),
-                          hi = r.point(node["region"]["max"], "clicks.region.max");
+    const Eigen::Vector3d lo = r.point(node["region"]["min"], key + ".region.min"),
+                          hi = r.point(node["region"]["max"], key + ".region.max");
     if (!(lo.array() < hi.array()).all()) {
-      r.fail("clicks.region", "min must lie below max on every axis");
+      r.fail(key + ".region", "min must lie below max on every axis");
     }
     set.region = Eigen::AlignedBox3d(lo, hi);
   }
   if (node["max_slope"]) {
-    const double deg = r.number(node["max_slope"], "clicks.max_slope");
+    const double deg = r.number(node["max_slope"], key + ".max_slope");
     if (!(deg >= 0 && deg < 90)) {
-      r.fail("clicks.max_slope", "must be degrees from 0 to below 90");
+      r.fail(key + ".max_slope", "must be degrees from 0 to below 90");
     }
     set.max_slope = deg * kDegree;
   }
@@ -501,7 +506,7 @@ SweepSpecFile parse_sweep_spec(const std::string& yaml, const std::string& name,
   spec.objects = read_objects(r, root["objects"], load);
   spec.envs = read_envs(r, root["environments"], load);
   if (root["clicks"]) {
-    spec.clicks = read_clicks(r, root["clicks"]);
+    spec.clicks = read_clicks(r, root["clicks"], "clicks");
   }
   if (root["placement"]) {
     read_placement(r, root["placement"], spec.place);

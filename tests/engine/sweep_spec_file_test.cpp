@@ -73,6 +73,7 @@ objects:
 environments:
   - path: gen:shelf
     scale: 1.5
+    clicks: {grid: 0.2, region: {min: [0, 0, 0.5], max: [1, 1, 1]}}
 clicks: {random: 7, seed: 9, max_slope: 20}
 placement:
   yaw_steps: 8
@@ -103,6 +104,9 @@ output: {jsonl: out/jobs.jsonl}
   EXPECT_TRUE(spec.objects[2].load.strict);
   EXPECT_EQ(spec.envs[0].load.scale, 1.5);
   EXPECT_EQ(spec.envs[0].load.weld_tolerance, 0.0001);
+  ASSERT_TRUE(spec.envs[0].clicks.has_value());
+  EXPECT_EQ(spec.envs[0].clicks->spacing, 0.2);
+  EXPECT_EQ(spec.envs[0].clicks->region->min().z(), 0.5);
   EXPECT_EQ(spec.clicks.kind, ClickSet::Kind::kRandom);
   EXPECT_EQ(spec.clicks.count, 7);
   EXPECT_EQ(spec.clicks.seed, 9u);
@@ -145,6 +149,8 @@ TEST(SweepSpecFile, UnknownKeysAndBadValuesNameTheKey) {
       {minimal + "clicks: {grid: 0.1, region: {min: [1,0,0], max: [0,1,1]}}\n",
        "clicks.region: min must lie below max"},
       {minimal + "clicks: {grid: 0.1, seed: 3}\n", "clicks.seed: seeds random clicks only"},
+      {"objects: [gen:cube]\nenvironments: [{path: gen:table, clicks: {grid: 0}}]\n",
+       "environments[0].clicks.grid: must be a positive number"},
       {minimal + "batch: 0\n", "batch: must be a whole number from 1"},
       {minimal + "load: {parts: glue}\n", "load.parts: must be merge or keep"},
       {minimal + "output: {db: [a]}\n", "output.db: must be a text"},

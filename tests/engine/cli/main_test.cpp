@@ -13,9 +13,11 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 
+#include "engine/datasets_path.h"
 #include "tests/test_files.h"
 
 namespace plinth {
@@ -535,6 +537,78 @@ output: {db: region.db, jsonl: region.jsonl}
   const CliRun no_db = plinth("sweep " + one_table);
   EXPECT_EQ(no_db.code, 2);
   EXPECT_THAT(no_db.err, HasSubstr("needs --db FILE or output.db"));
+}
+
+// the issue's sweep: all 200 PSB models (longest side 0.2 m) and a broken file on a table and a
+// shelf of the shared scenes, a grid of clicks each, from a spec: one row per job, the broken
+// model a row with its error and its jobs rows with it, every PSB model's class recorded
+TEST(Cli, SweepOfEveryPsbModelOnATableAndAShelf) {
+  const auto root = shared_datasets();
+  if (!root || !std::filesystem::is_directory(*root / "psb")) {
+    GTEST_SKIP() << "shared datasets not found";
+  }
+  test::write_file("broken.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n");
+  const std::string spec = test::write_file("psb.yaml", R"(
+objects:
+  - path: ${PLINTH_DATASETS}/psb
+    longest_side: 0.2
+  - broken.off
+environments:
+  - path: ${PLINTH_DATASETS}/scenes/morse/furnitures/IKEA_table_TORSBY.off
+    clicks: grid:0.5
+  - path: ${PLINTH_DATASETS}/scenes/morse/furnitures/Shelf_1.off
+    clicks: {grid: 0.5, region: {min: [4, 1, 0.70], max: [7, 3, 0.75]}}
+placement: {clearance: false}
+output: {db: psb.db, jsonl: jobs.jsonl}
+)");
+  const CliRun run = plinth("sweep " + spec + " --threads 2");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("models       203, 1 failed to load"));
+  const std::filesystem::path dir = test::temp_dir();
+  // the models: 200 PSB ones with their classes, the broken one with its error
+  const CliRun models = plinth("export " + (dir / "psb.db").string() + " --jsonl --table models");
+  ASSERT_EQ(models.code, 0) << models.err;
+  std::istringstream model_lines(models.out);
+  std::set<std::string> classes;
+  int model_rows = 0, broken_object = -1;
+  for (std::string line; std::getline(model_lines, line); ++model_rows) {
+    const nlohmann::json m = nlohmann::json::parse(line);
+    const std::string source = m["source"];
+    if (source.find("broken.off") != std::string::npos) {
+      EXPECT_THAT(m["error"].get<std::string>(), HasSubstr("broken.off"));
+      broken_object = m["id"];
+    } else if (m["role"] == "object") {
+      EXPECT_TRUE(m["error"].is_null()) << source;
+      classes.insert(m["class"].get<std::string>());
+    }
+  }
+  EXPECT_EQ(model_rows, 203);
+  EXPECT_EQ(classes.size(), 20u);
+  ASSERT_GE(broken_object, 0);
+  // one row per job, every job once; the broken object's jobs fail with its error, no other
+  std::ifstream jobs(dir / "jobs.jsonl");
+  std::set<int64_t> ids;
+  std::map<int, int> clicks_per_env;
+  int64_t rows = 0, failed = 0, found = 0;
+  for (std::string line; std::getline(jobs, line); ++rows) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    ids.insert(j["id"].get<int64_t>());
+    const bool broken = j["object"] == broken_object;
+    EXPECT_EQ(!j["error"].is_null(), broken) << line;
+    failed += broken ? 1 : 0;
+    found += j["placements"].get<int64_t>() > 0 ? 1 : 0;
+    if (j["object"] == 0) {
+      ++clicks_per_env[j["env"].get<int>()];
+    }
+  }
+  ASSERT_EQ(clicks_per_env.size(), 2u);
+  EXPECT_GE(clicks_per_env[0], 4);
+  EXPECT_GE(clicks_per_env[1], 2);
+  EXPECT_EQ(rows, 201 * (clicks_per_env[0] + clicks_per_env[1]));
+  EXPECT_EQ(int64_t(ids.size()), rows);
+  EXPECT_EQ(*ids.rbegin(), rows - 1);
+  EXPECT_EQ(failed, clicks_per_env[0] + clicks_per_env[1]);
+  EXPECT_GT(found, rows / 2);
 }
 
 // the same sweep on 1 thread, on 2 threads and as 2 MPI ranks: the same store, times aside
