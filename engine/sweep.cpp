@@ -2,11 +2,13 @@
 #include "engine/sweep.h"
 
 #include <glob.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <mutex>
 
 #include "engine/cache_entry.h"
 #include "engine/error.h"
@@ -330,25 +332,46 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
     progress(at);
   }
 
-  // the rest, batch by batch: run in parallel, committed in one transaction
-  for (size_t first = 0; first < pending.size(); first += size_t(spec.batch)) {
-    const size_t count = std::min(size_t(spec.batch), pending.size() - first);
-    std::vector<JobRow> batch(count);
-    tbb::parallel_for(size_t(0), count, [&](size_t k) {
-      const int64_t id = pending[first + k];
-      batch[k] = run_job(id, jobs[size_t(id)], spec, models, rows, clicks, object_place);
-    });
-    store.put_jobs(batch);
-    for (const JobRow& row : batch) {
+  // the rest on the pool, each job started as a thread frees up (no batch waits for its slowest
+  // job); finished rows gather and are committed `batch` at a time, one transaction each, by the
+  // thread that fills the batch while the others go on running jobs
+  std::mutex gather_mutex, commit_mutex;
+  std::vector<JobRow> gathered;
+  const auto commit = [&](std::vector<JobRow> done_rows) {
+    const std::lock_guard<std::mutex> lock(commit_mutex);
+    store.put_jobs(done_rows);
+    for (const JobRow& row : done_rows) {
       summary.failed += row.error.empty() ? 0 : 1;
       summary.found += row.has_best ? 1 : 0;
     }
-    summary.ran += int64_t(count);
-    at.done += int64_t(count);
+    summary.ran += int64_t(done_rows.size());
+    at.done += int64_t(done_rows.size());
     at.elapsed_s = elapsed();
     if (progress) {
       progress(at);
     }
+  };
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pending.size(), 1),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t k = range.begin(); k != range.end(); ++k) {
+                        const int64_t id = pending[k];
+                        JobRow row =
+                            run_job(id, jobs[size_t(id)], spec, models, rows, clicks, object_place);
+                        std::vector<JobRow> full;
+                        {
+                          const std::lock_guard<std::mutex> lock(gather_mutex);
+                          gathered.push_back(std::move(row));
+                          if (gathered.size() >= size_t(spec.batch)) {
+                            full.swap(gathered);
+                          }
+                        }
+                        if (!full.empty()) {
+                          commit(std::move(full));
+                        }
+                      }
+                    });
+  if (!gathered.empty()) {
+    commit(std::move(gathered));
   }
   summary.time_s = elapsed();
   return summary;

@@ -76,8 +76,9 @@ std::vector<std::string> expand_model_paths(const std::vector<std::string>& path
 /// Run `spec` into `store`: models loaded and clustered once each (in parallel; a model that
 /// fails is a models row with its error, and each of its jobs a row with it), the jobs (for each
 /// environment, each of its clicks, each object) numbered in that order, those the store lacks
-/// run in batches on the TBB pool and committed batch by batch. The rows do not depend on the
-/// thread count (times aside). `progress` is called after each batch.
+/// run on the TBB pool, their rows committed `batch` at a time as they finish. The rows do not
+/// depend on the thread count (times aside). `progress` is called after each commit, one call
+/// at a time.
 SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
                        const std::function<void(const SweepProgress&)>& progress = {});
 
