@@ -812,6 +812,43 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   return out;
 }
 
+}  // namespace
+
+// the memo's entries: (environment cluster, object contact, yaw) of a candidate aimed at the
+// environment cluster's CoG, to its test and reach answers, and its placement when feasible
+struct PlacementMemo::Impl {
+  struct Entry {
+    PlacementTest rejected_by = PlacementTest::kConvexity;
+    bool feasible = false;
+    int32_t placement = -1;  // into placements when feasible
+    int32_t map_rejected = 0, ik_rejected = 0, ik_confirmed = 0;
+  };
+  struct Key {
+    int32_t env_cluster, object_contact, yaw_index;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      return std::hash<uint64_t>()((uint64_t(uint32_t(k.env_cluster)) << 32) ^
+                                   (uint64_t(uint32_t(k.object_contact)) << 8) ^
+                                   uint64_t(uint32_t(k.yaw_index)));
+    }
+  };
+  mutable std::mutex mutex;
+  std::unordered_map<Key, Entry, KeyHash> entries;
+  std::vector<Placement> placements;
+};
+
+PlacementMemo::PlacementMemo() : impl_(std::make_unique<Impl>()) {}
+PlacementMemo::~PlacementMemo() = default;
+
+size_t PlacementMemo::size() const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->entries.size();
+}
+
+namespace {
+
 std::string format_point(const Eigen::Vector3d& p) {
   std::ostringstream s;
   s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
@@ -827,7 +864,8 @@ std::string format_number(double x) {
 }  // namespace
 
 PlacementResult place(const PlacementModel& object, const PlacementModel& env,
-                      const Eigen::Vector3d& p_WClick, const PlacementOptions& options) {
+                      const Eigen::Vector3d& p_WClick, const PlacementOptions& options,
+                      PlacementMemo* memo) {
   const auto start = std::chrono::steady_clock::now();
   PlacementResult result;
   if (options.yaw_steps < 1) {
@@ -945,6 +983,46 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
   // the tests, in rank order: the first feasible one ends the search; with `all`, every
   // candidate on the thread pool, the outcomes gathered in rank order (the same answer for any
   // number of threads)
+  // a candidate's outcome: from the memo for one aimed at the environment cluster's CoG (its
+  // click distance this query's), else tested (and kept in the memo when so aimed)
+  const auto outcome_of = [&](const Candidate& c) {
+    if (memo == nullptr || c.at_click) {
+      return evaluate(object, env, c, options, up_W, X_OT);
+    }
+    using Entry = PlacementMemo::Impl::Entry;
+    PlacementMemo::Impl& m = *memo->impl_;
+    const PlacementMemo::Impl::Key key{c.env_cluster, c.object_cluster, c.yaw_index};
+    {
+      const std::lock_guard<std::mutex> lock(m.mutex);
+      const auto it = m.entries.find(key);
+      if (it != m.entries.end()) {
+        const Entry& entry = it->second;
+        Outcome out;
+        out.feasible = entry.feasible;
+        out.rejected_by = entry.rejected_by;
+        out.reach = {entry.map_rejected, entry.ik_rejected, entry.ik_confirmed};
+        if (entry.feasible) {
+          out.placement = m.placements[size_t(entry.placement)];
+          out.placement.click_distance = c.click_distance;
+        }
+        return out;
+      }
+    }
+    const Outcome out = evaluate(object, env, c, options, up_W, X_OT);
+    Entry entry{out.rejected_by,
+                out.feasible,
+                -1,
+                int32_t(out.reach.map_rejected),
+                int32_t(out.reach.ik_rejected),
+                int32_t(out.reach.ik_confirmed)};
+    const std::lock_guard<std::mutex> lock(m.mutex);
+    if (out.feasible) {
+      entry.placement = int32_t(m.placements.size());
+      m.placements.push_back(out.placement);
+    }
+    m.entries.emplace(key, entry);
+    return out;
+  };
   auto gather = [&](const Outcome& outcome) {
     ++result.evaluated;
     result.rays += outcome.rays;
@@ -962,7 +1040,7 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
     tbb::parallel_for(tbb::blocked_range<size_t>(0, candidates.size(), 16),
                       [&](const tbb::blocked_range<size_t>& range) {
                         for (size_t k = range.begin(); k != range.end(); ++k) {
-                          outcomes[k] = evaluate(object, env, candidates[k], options, up_W, X_OT);
+                          outcomes[k] = outcome_of(candidates[k]);
                         }
                       });
     for (const Outcome& outcome : outcomes) {
@@ -970,7 +1048,7 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
     }
   } else {
     for (const Candidate& c : candidates) {
-      const Outcome outcome = evaluate(object, env, c, options, up_W, X_OT);
+      const Outcome outcome = outcome_of(c);
       gather(outcome);
       if (outcome.feasible) {
         break;

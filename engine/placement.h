@@ -255,9 +255,34 @@ struct PlacementResult {
 /// else it must pass Algorithm 1 too); collision (FCL, the touching pose lifted by
 /// lift_margin) and the parity test against closed environment parts.
 ///
+/// With `memo`, the outcomes of candidates aimed at an environment cluster's CoG (the same for
+/// every click) are taken from it or kept in it: the same answer, each such candidate tested once
+/// over a sweep's clicks (rays counts only the rays this query cast).
+///
 /// Throws InputError naming the environment when the click is farther than click_tolerance from
 /// its surface, and naming the object when a contact point is off its surface.
+class PlacementMemo;
 PlacementResult place(const PlacementModel& object, const PlacementModel& env,
-                      const Eigen::Vector3d& p_WClick, const PlacementOptions& options = {});
+                      const Eigen::Vector3d& p_WClick, const PlacementOptions& options = {},
+                      PlacementMemo* memo = nullptr);
+
+/// The click-independent candidates' outcomes for the queries of one object on one environment
+/// with one set of options (a sweep's clicks), compact: a rejected candidate keeps its test and
+/// reach answers, a feasible one its placement. Thread-safe.
+class PlacementMemo {
+ public:
+  PlacementMemo();
+  ~PlacementMemo();
+  PlacementMemo(const PlacementMemo&) = delete;
+  PlacementMemo& operator=(const PlacementMemo&) = delete;
+  /// Candidates kept.
+  size_t size() const;
+  struct Impl;
+
+ private:
+  friend PlacementResult place(const PlacementModel&, const PlacementModel&, const Eigen::Vector3d&,
+                               const PlacementOptions&, PlacementMemo*);
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace plinth

@@ -145,7 +145,7 @@ JobRow run_job(int64_t id, const JobRef& ref, const SweepSpec& spec,
                const std::vector<std::unique_ptr<PlacementModel>>& models,
                const std::vector<ModelRow>& rows,
                const std::vector<std::vector<Eigen::Vector3d>>& clicks,
-               const std::vector<PlacementOptions>& object_place) {
+               const std::vector<PlacementOptions>& object_place, PlacementMemo* memo) {
   JobRow row;
   row.id = id;
   row.object = ref.object;
@@ -170,7 +170,7 @@ JobRow run_job(int64_t id, const JobRef& ref, const SweepSpec& spec,
   }
   try {
     const PlacementResult r =
-        place(*models[o], *models[e], row.p_WClick, object_place[size_t(ref.object)]);
+        place(*models[o], *models[e], row.p_WClick, object_place[size_t(ref.object)], memo);
     row.placements = int64_t(r.placements.size());
     row.has_best = !r.placements.empty();
     if (row.has_best) {
@@ -335,6 +335,11 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
   // the rest on the pool, each job started as a thread frees up (no batch waits for its slowest
   // job); finished rows gather and are committed `batch` at a time, one transaction each, by the
   // thread that fills the batch while the others go on running jobs
+  // (each object on each environment keeps the outcomes of its click-independent candidates)
+  std::vector<std::unique_ptr<PlacementMemo>> memos(spec.envs.size() * n_objects);
+  for (auto& m : memos) {
+    m = std::make_unique<PlacementMemo>();
+  }
   std::mutex gather_mutex, commit_mutex;
   std::vector<JobRow> gathered;
   const auto commit = [&](std::vector<JobRow> done_rows) {
@@ -351,25 +356,27 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
       progress(at);
     }
   };
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, pending.size(), 1),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      for (size_t k = range.begin(); k != range.end(); ++k) {
-                        const int64_t id = pending[k];
-                        JobRow row =
-                            run_job(id, jobs[size_t(id)], spec, models, rows, clicks, object_place);
-                        std::vector<JobRow> full;
-                        {
-                          const std::lock_guard<std::mutex> lock(gather_mutex);
-                          gathered.push_back(std::move(row));
-                          if (gathered.size() >= size_t(spec.batch)) {
-                            full.swap(gathered);
-                          }
-                        }
-                        if (!full.empty()) {
-                          commit(std::move(full));
-                        }
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, pending.size(), 1),
+      [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t k = range.begin(); k != range.end(); ++k) {
+          const int64_t id = pending[k];
+          const JobRef& ref = jobs[size_t(id)];
+          PlacementMemo* memo = memos[size_t(ref.env) * n_objects + size_t(ref.object)].get();
+          JobRow row = run_job(id, ref, spec, models, rows, clicks, object_place, memo);
+          std::vector<JobRow> full;
+          {
+            const std::lock_guard<std::mutex> lock(gather_mutex);
+            gathered.push_back(std::move(row));
+            if (gathered.size() >= size_t(spec.batch)) {
+              full.swap(gathered);
+            }
+          }
+          if (!full.empty()) {
+            commit(std::move(full));
+          }
+        }
+      });
   if (!gathered.empty()) {
     commit(std::move(gathered));
   }

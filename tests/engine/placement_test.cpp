@@ -501,6 +501,42 @@ TEST(Placement, TheStabilityBoundChangesNoAnswer) {
   expect_bound_changes_no_answer(*mug, *shelf, {p_WShelf.x(), p_WShelf.y(), 0.0});
 }
 
+// queries at many clicks of a shelf level sharing a memo: each the answer of the query alone,
+// the later ones casting fewer rays
+TEST(Placement, AMemoAcrossClicksChangesNoAnswer) {
+  const auto shelf = prepare("gen:shelf");
+  const auto mug = prepare("gen:mug:handle_low=0.02,handle_high=0.09");
+  for (const bool all : {false, true}) {
+    PlacementOptions options;
+    options.all = all;
+    options.clearance = false;
+    PlacementMemo memo;
+    const Eigen::Vector3d c = shelf->bounds().center();
+    int64_t rays_alone = 0, rays_memo = 0;
+    for (const double dx : {-0.2, -0.1, 0.0, 0.1, 0.2}) {
+      const Eigen::Vector3d p_WClick(c.x() + dx, c.y(), (1.2 - 0.02) / 3 + 0.02);
+      const PlacementResult alone = place(*mug, *shelf, p_WClick, options);
+      const PlacementResult with = place(*mug, *shelf, p_WClick, options, &memo);
+      ASSERT_EQ(alone.placements.size(), with.placements.size());
+      for (size_t k = 0; k < alone.placements.size(); ++k) {
+        EXPECT_TRUE(alone.placements[k].X_WO.isApprox(with.placements[k].X_WO, 0.0));
+        EXPECT_EQ(alone.placements[k].click_distance, with.placements[k].click_distance);
+        EXPECT_EQ(alone.placements[k].at_click, with.placements[k].at_click);
+        EXPECT_EQ(alone.placements[k].margin, with.placements[k].margin);
+      }
+      EXPECT_EQ(alone.rejected, with.rejected);
+      EXPECT_EQ(alone.evaluated, with.evaluated);
+      rays_alone += alone.rays;
+      rays_memo += with.rays;
+    }
+    // (the first feasible candidate is at the click here: only `all` reaches the others)
+    if (all) {
+      EXPECT_GT(memo.size(), 0u);
+      EXPECT_LT(rays_memo, rays_alone);
+    }
+  }
+}
+
 // ---- real data (skipped where ../shared/datasets is absent) ----
 
 TEST(PlacementRealData, TheStabilityBoundChangesNoAnswerOnWebModels) {
