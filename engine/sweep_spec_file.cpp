@@ -191,12 +191,35 @@ void read_scale(const SpecReader& r, const YAML::Node& node, const std::string& 
   }
 }
 
+// a list of models: a sequence of at least one entry, or an error naming `key`
+void check_model_list(const SpecReader& r, const YAML::Node& list, const std::string& key) {
+  if (!list.IsSequence() || list.size() == 0) {
+    r.fail(key, "must be a list of at least one model");
+  }
+}
+
+// the models an entry's source names (a glob's matches, a folder's files unless folders are
+// scenes), each a copy of `base`, appended to `out`
+void append_expanded(const SpecReader& r, const std::string& key, const std::string& source,
+                     bool folders_are_scenes, const SweepModel& base,
+                     std::vector<SweepModel>& out) {
+  std::vector<std::string> sources;
+  try {
+    sources = expand_model_paths({source}, folders_are_scenes);
+  } catch (const InputError& e) {
+    r.fail(key, e.what());
+  }
+  for (const std::string& s : sources) {
+    SweepModel m = base;
+    m.source = s;
+    out.push_back(std::move(m));
+  }
+}
+
 // the objects: each entry a path (glob, folder, gen:) or a map with its own options
 std::vector<SweepModel> read_objects(const SpecReader& r, const YAML::Node& list,
                                      const LoadOptions& load) {
-  if (!list.IsSequence() || list.size() == 0) {
-    r.fail("objects", "must be a list of at least one model");
-  }
+  check_model_list(r, list, "objects");
   std::vector<SweepModel> out;
   for (size_t k = 0; k < list.size(); ++k) {
     const std::string key = "objects[" + std::to_string(k) + "]";
@@ -221,17 +244,7 @@ std::vector<SweepModel> read_objects(const SpecReader& r, const YAML::Node& list
       }
     }
     // a glob or folder: every model it names, with the entry's options
-    std::vector<std::string> sources;
-    try {
-      sources = expand_model_paths({source}, false);
-    } catch (const InputError& e) {
-      r.fail(key, e.what());
-    }
-    for (const std::string& s : sources) {
-      SweepModel m = base;
-      m.source = s;
-      out.push_back(std::move(m));
-    }
+    append_expanded(r, key, source, false, base, out);
   }
   return out;
 }
@@ -242,9 +255,7 @@ ClickSet read_clicks(const SpecReader& r, const YAML::Node& node, const std::str
 // composed of posed parts
 std::vector<SweepModel> read_envs(const SpecReader& r, const YAML::Node& list,
                                   const LoadOptions& load) {
-  if (!list.IsSequence() || list.size() == 0) {
-    r.fail("environments", "must be a list of at least one model");
-  }
+  check_model_list(r, list, "environments");
   std::vector<SweepModel> out;
   for (size_t k = 0; k < list.size(); ++k) {
     const std::string key = "environments[" + std::to_string(k) + "]";
@@ -297,17 +308,7 @@ std::vector<SweepModel> read_envs(const SpecReader& r, const YAML::Node& list,
       }
       source = r.path(node["path"], key + ".path");
     }
-    std::vector<std::string> sources;
-    try {
-      sources = expand_model_paths({source}, true);
-    } catch (const InputError& e) {
-      r.fail(key, e.what());
-    }
-    for (const std::string& s : sources) {
-      SweepModel m = base;
-      m.source = s;
-      out.push_back(std::move(m));
-    }
+    append_expanded(r, key, source, true, base, out);
   }
   return out;
 }

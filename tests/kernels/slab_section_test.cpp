@@ -17,17 +17,6 @@ void unit_cube(MatX3d& V, MatX3i& F) {
       0, 4, 3, 4, 7;
 }
 
-// the hull's area by the shoelace formula
-double area(const std::vector<Eigen::Vector2d>& hull) {
-  double a = 0;
-  for (size_t k = 0; k < hull.size(); ++k) {
-    const Eigen::Vector2d& p = hull[k];
-    const Eigen::Vector2d& q = hull[(k + 1) % hull.size()];
-    a += p.x() * q.y() - q.x() * p.y();
-  }
-  return 0.5 * a;
-}
-
 TEST(SlabSection, ACubeCutThroughItsMiddleOrAtItsTopIsItsSquare) {
   MatX3d V;
   MatX3i F;
@@ -40,18 +29,18 @@ TEST(SlabSection, ACubeCutThroughItsMiddleOrAtItsTopIsItsSquare) {
   for (const Eigen::Vector2d& p : middle) {
     EXPECT_LE(p.cwiseAbs().maxCoeff(), 0.5 + 1e-12);
   }
-  EXPECT_NEAR(area(convex_hull_2d(middle)), 1.0, 1e-12);
+  EXPECT_NEAR(polygon_area(convex_hull_2d(middle)), 1.0, 1e-12);
   // at the top: the top's corners and the crossings 0.1 below
   plane.origin = Eigen::Vector3d(0.5, 0.5, 1.0);
-  EXPECT_NEAR(area(convex_hull_2d(slab_section_points(V, F, plane, 0.1))), 1.0, 1e-12);
+  EXPECT_NEAR(polygon_area(convex_hull_2d(slab_section_points(V, F, plane, 0.1))), 1.0, 1e-12);
   // a tilted plane through a corner: a small triangle about it
   plane.origin = Eigen::Vector3d(1, 1, 1);
   plane.n = Eigen::Vector3d(1, 1, 1).normalized();
   plane.u = Eigen::Vector3d(1, -1, 0).normalized();
   plane.w = plane.n.cross(plane.u);
   const auto corner = convex_hull_2d(slab_section_points(V, F, plane, 0.05));
-  EXPECT_GT(area(corner), 0);
-  EXPECT_LT(area(corner), 0.05);
+  EXPECT_GT(polygon_area(corner), 0);
+  EXPECT_LT(polygon_area(corner), 0.05);
   // beyond the cube: nothing
   plane.origin = Eigen::Vector3d(0.5, 0.5, 2.0);
   plane.n = Eigen::Vector3d::UnitZ();
