@@ -344,6 +344,108 @@ Eigen::Isometry3d candidate_pose(const Cluster& o, const Eigen::Vector3d& n_E, c
   return X_WO;
 }
 
+// whether a rest (or a convex cluster's hang) of candidate c at X_WO may stand, judged before
+// any ray: its support lies within the object's surface near the common plane (slab_hull), so a
+// gravity line (meeting the plane at q_E, the CoG t above it) that misses that region's hull by
+// the margin a rest needs, or by the tipping angle, cannot stand, whatever the rays find
+bool may_stand(const PlacementModel& object, const Candidate& c, const Cluster& e,
+               const Eigen::Isometry3d& X_WO, const Eigen::Vector2d& q_E, double t,
+               const PlacementOptions& options) {
+  // the region in the environment cluster's coordinates
+  const PlaneFrame plane_c = object.plane(c.object_cluster);
+  std::vector<Eigen::Vector2d> region;
+  for (const Eigen::Vector2d& uw : object.slab_hull(c.object_cluster, options.ray_window)) {
+    const Eigen::Vector3d d =
+        X_WO * (plane_c.origin + uw.x() * plane_c.u + uw.y() * plane_c.w) - e.p_MC;
+    region.emplace_back(d.dot(e.u_M), d.dot(e.w_M));
+  }
+  // (the object's plane faces the environment's: the hull turns the other way round there)
+  std::reverse(region.begin(), region.end());
+  constexpr double kSlack = 1e-6;  // metres: rounding between this bound and the rays'
+  const double bound = convex_polygon_margin(region, q_E) + kSlack;
+  return !(bound < options.min_margin - 1e-9 ||
+           (t >= 0 && std::atan2(bound, t) < options.min_tip_angle));
+}
+
+// the last tests of a candidate that held up (the touching pose X_WO lifted by `lift` along the
+// environment cluster's normal): reach (exact IK, or the map now and exact IK once collision
+// has passed), collision (FCL at the pose lifted by lift_margin, and the parity test); `out`
+// gets the test that rejects, or the placement
+void finish(const PlacementModel& object, const PlacementModel& env, const Candidate& c,
+            const Cluster& o, const Cluster& e, const Eigen::Isometry3d& X_WO, double lift,
+            PlacementKind kind, double margin, const PlacementOptions& options,
+            const Eigen::Isometry3d& X_OT, const Eigen::Vector3d& g_W, Outcome& out) {
+  const Eigen::Vector3d& n_E = e.n_M;
+  // reach: the arm holds the object at the touching pose and above it, by exact IK, or by the
+  // map now and exact IK once every other test has passed
+  Eigen::Isometry3d X_touch = X_WO;
+  X_touch.translation() += lift * n_E;
+  ReachResult reached;
+  const bool by_map = options.reach && options.reach->map;
+  if (by_map && !map_reaches(*options.reach, X_OT, X_touch, g_W)) {
+    out.rejected_by = PlacementTest::kReach;
+    out.reach.map_rejected = 1;
+    return;
+  }
+  const auto exact_reach = [&] {
+    reached = reach(*options.reach, X_OT, X_touch, g_W);
+    (reached.reachable ? out.reach.ik_confirmed : out.reach.ik_rejected) = 1;
+    if (!reached.reachable) {
+      out.rejected_by = PlacementTest::kReach;
+    }
+    return reached.reachable;
+  };
+  if (options.reach && !by_map && !exact_reach()) {
+    return;
+  }
+
+  // collision: the touching pose lifted by the margin
+  if (meshes_collide(
+          object.collision(),
+          [&] {
+            Eigen::Isometry3d X = X_WO;
+            X.translation() += (lift + options.lift_margin) * n_E;
+            return X;
+          }(),
+          env.collision(), Eigen::Isometry3d::Identity())) {
+    out.rejected_by = PlacementTest::kCollision;
+    return;
+  }
+  Eigen::Isometry3d X_WO_touch = X_WO;
+  X_WO_touch.translation() += lift * n_E;
+  Eigen::Isometry3d X_WO_lifted = X_WO_touch;
+  X_WO_lifted.translation() += options.lift_margin * n_E;
+  const Eigen::Vector3d p_WV = X_WO_lifted * object.model().mesh.V.row(0).transpose();
+  if (env.inside_solid(p_WV)) {
+    out.rejected_by = PlacementTest::kCollision;
+    return;
+  }
+  if (by_map && !exact_reach()) {
+    return;
+  }
+
+  out.feasible = true;
+  Placement& p = out.placement;
+  p.X_WO = X_WO_touch;
+  p.object_cluster = object.is_hull_facet(o.id) ? -1 : o.id;
+  p.hull_facet =
+      object.is_hull_facet(o.id) ? o.id - int32_t(object.clusters().clusters.size()) : -1;
+  p.env_cluster = e.id;
+  p.kind = kind;
+  p.at_click = c.at_click;
+  p.yaw = c.yaw;
+  p.margin = margin;
+  p.click_distance = c.click_distance;
+  p.q_reach = reached.q;
+  p.q_preplace = reached.q_pre;
+  p.reach_by_map = by_map;
+  p.clearance = options.clearance
+                    ? mesh_distance(object.collision(), X_WO_lifted,
+                                    env.clearance_mesh(e.id, kind == PlacementKind::kRest),
+                                    Eigen::Isometry3d::Identity())
+                    : std::numeric_limits<double>::quiet_NaN();
+}
+
 Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const Candidate& c,
                  const PlacementOptions& options, const Eigen::Vector3d& up_W,
                  const Eigen::Isometry3d& X_OT) {
@@ -378,29 +480,12 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const double t = (c.p_WT - p_WG).dot(n_E) / g_W.dot(n_E);
   const Eigen::Vector3d d_Q = p_WG + t * g_W - e.p_MC;
   const Eigen::Vector2d q_E(d_Q.dot(e.u_M), d_Q.dot(e.w_M));
-  const auto to_env = [&](const Eigen::Vector3d& p_W) {
-    const Eigen::Vector3d d = p_W - e.p_MC;
-    return Eigen::Vector2d(d.dot(e.u_M), d.dot(e.w_M));
-  };
 
-  // stability, bounded before any ray: the support lies within the object's surface near the
-  // common plane, so a gravity line that misses that region's hull by the margin a rest needs
-  // (or the tipping angle) cannot stand, whatever the rays find (a hook is judged later)
-  if (options.stability_bound && (t >= 0 || o.convexity == Convexity::kConvex)) {
-    const PlaneFrame plane_c = object.plane(c.object_cluster);
-    std::vector<Eigen::Vector2d> region;
-    for (const Eigen::Vector2d& uw : object.slab_hull(c.object_cluster, h)) {
-      region.push_back(to_env(X_WO * (plane_c.origin + uw.x() * plane_c.u + uw.y() * plane_c.w)));
-    }
-    // (the object's plane faces the environment's: the hull turns the other way round there)
-    std::reverse(region.begin(), region.end());
-    constexpr double kSlack = 1e-6;  // metres: rounding between this bound and the rays'
-    const double bound = convex_polygon_margin(region, q_E) + kSlack;
-    if (bound < options.min_margin - 1e-9 ||
-        (t >= 0 && std::atan2(bound, t) < options.min_tip_angle)) {
-      out.rejected_by = PlacementTest::kStability;
-      return out;
-    }
+  // stability, bounded before any ray (a hook is judged later)
+  if (options.stability_bound && (t >= 0 || o.convexity == Convexity::kConvex) &&
+      !may_stand(object, c, e, X_WO, q_E, t, options)) {
+    out.rejected_by = PlacementTest::kStability;
+    return out;
   }
 
   // the object cluster's samples on the common plane, in the environment cluster's coordinates
@@ -741,74 +826,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     return out;
   }
 
-  // reach: the arm holds the object at the touching pose and above it, by exact IK, or by the
-  // map now and exact IK once every other test has passed
-  Eigen::Isometry3d X_touch = X_WO;
-  X_touch.translation() += lift * n_E;
-  ReachResult reached;
-  const bool by_map = options.reach && options.reach->map;
-  if (by_map && !map_reaches(*options.reach, X_OT, X_touch, g_W)) {
-    out.rejected_by = PlacementTest::kReach;
-    out.reach.map_rejected = 1;
-    return out;
-  }
-  const auto exact_reach = [&] {
-    reached = reach(*options.reach, X_OT, X_touch, g_W);
-    (reached.reachable ? out.reach.ik_confirmed : out.reach.ik_rejected) = 1;
-    if (!reached.reachable) {
-      out.rejected_by = PlacementTest::kReach;
-    }
-    return reached.reachable;
-  };
-  if (options.reach && !by_map && !exact_reach()) {
-    return out;
-  }
-
-  // collision: the touching pose lifted by the margin
-  if (meshes_collide(
-          object.collision(),
-          [&] {
-            Eigen::Isometry3d X = X_WO;
-            X.translation() += (lift + options.lift_margin) * n_E;
-            return X;
-          }(),
-          env.collision(), Eigen::Isometry3d::Identity())) {
-    out.rejected_by = PlacementTest::kCollision;
-    return out;
-  }
-  Eigen::Isometry3d X_WO_touch = X_WO;
-  X_WO_touch.translation() += lift * n_E;
-  Eigen::Isometry3d X_WO_lifted = X_WO_touch;
-  X_WO_lifted.translation() += options.lift_margin * n_E;
-  const Eigen::Vector3d p_WV = X_WO_lifted * object.model().mesh.V.row(0).transpose();
-  if (env.inside_solid(p_WV)) {
-    out.rejected_by = PlacementTest::kCollision;
-    return out;
-  }
-  if (by_map && !exact_reach()) {
-    return out;
-  }
-
-  out.feasible = true;
-  Placement& p = out.placement;
-  p.X_WO = X_WO_touch;
-  p.object_cluster = object.is_hull_facet(o.id) ? -1 : o.id;
-  p.hull_facet =
-      object.is_hull_facet(o.id) ? o.id - int32_t(object.clusters().clusters.size()) : -1;
-  p.env_cluster = e.id;
-  p.kind = kind;
-  p.at_click = c.at_click;
-  p.yaw = c.yaw;
-  p.margin = margin;
-  p.click_distance = c.click_distance;
-  p.q_reach = reached.q;
-  p.q_preplace = reached.q_pre;
-  p.reach_by_map = by_map;
-  p.clearance = options.clearance
-                    ? mesh_distance(object.collision(), X_WO_lifted,
-                                    env.clearance_mesh(e.id, kind == PlacementKind::kRest),
-                                    Eigen::Isometry3d::Identity())
-                    : std::numeric_limits<double>::quiet_NaN();
+  // reach and collision at the touching pose; the placement when both pass
+  finish(object, env, c, o, e, X_WO, lift, kind, margin, options, X_OT, g_W, out);
   return out;
 }
 
