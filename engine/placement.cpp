@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -365,6 +366,120 @@ bool may_stand(const PlacementModel& object, const Candidate& c, const Cluster& 
   const double bound = convex_polygon_margin(region, q_E) + kSlack;
   return !(bound < options.min_margin - 1e-9 ||
            (t >= 0 && std::atan2(bound, t) < options.min_tip_angle));
+}
+
+// what the support test found: whether the candidate holds, resting or hanging, and its margin
+struct SupportVerdict {
+  bool holds = false;
+  PlacementKind kind = PlacementKind::kRest;
+  double margin = 0;
+};
+
+// stability from a candidate's ray samples, the object lifted to touch by `lift` (captured: the
+// environment is a point cloud's mesh): the support, its settling and Algorithm 1 on its hull
+// about q_E (the gravity line's point on the common plane, the CoG t above it), or a hook
+SupportVerdict judge_support(const std::vector<RaySample>& samples, double lift, bool captured,
+                             const Cluster& o, const InclusionRule& rule,
+                             const std::function<bool()>& env_in_object, const Eigen::Vector2d& q_E,
+                             double t, const PlacementOptions& options) {
+  SupportVerdict verdict;
+  // support: the samples on both clusters where the touching object meets the environment
+  // (within the support tolerance of the largest overlap, or twice the environment's roughness
+  // under the object: a scanned table's bumps), and their convex hull. A curved or faceted
+  // cluster touches along its lowest part only and rolls when its CoG is not over that; a
+  // cluster held off the support by other parts of the object does not touch at all
+  double sum = 0, sum2 = 0;
+  int64_t count = 0;
+  for (const RaySample& r : samples) {
+    if (r.on_env) {
+      sum += r.z_env;
+      sum2 += r.z_env * r.z_env;
+      ++count;
+    }
+  }
+  const double mean = count > 0 ? sum / double(count) : 0.0;
+  const double roughness =
+      count > 1 ? std::sqrt(std::max(0.0, sum2 / double(count) - mean * mean)) : 0.0;
+  // (the roughness is noise only on a captured cloud; a modelled support's heights are its shape)
+  const double tolerance =
+      captured ? std::max(options.support_tolerance, 2.0 * roughness) : options.support_tolerance;
+  // (on a captured support, measured from the 90th percentile of the overlaps, so that a single
+  // spike of its noise does not stand for the whole contact; elsewhere from the largest)
+  std::vector<double> gaps;
+  for (const RaySample& r : samples) {
+    if (r.on_env && r.on_object) {
+      gaps.push_back(r.z_env - r.z_object);
+    }
+  }
+  double contact = lift;
+  if (captured && !gaps.empty()) {
+    const size_t q = (gaps.size() * 9) / 10;
+    std::nth_element(gaps.begin(), gaps.begin() + ptrdiff_t(std::min(q, gaps.size() - 1)),
+                     gaps.end());
+    contact = gaps[std::min(q, gaps.size() - 1)];
+  }
+  std::vector<size_t> touching;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const RaySample& r = samples[k];
+    if (r.on_env && r.on_object && (!captured || r.z_env - r.z_object >= contact - tolerance)) {
+      touching.push_back(k);
+    }
+  }
+  if (touching.empty()) {
+    return verdict;
+  }
+
+  // the object rocks onto its lowest touching points about the gravity line
+  // (kernels/settle_support), by the overlap of object and support on a modelled support, by
+  // the object's own shape alone on a captured one (whose noise the percentile above forgives):
+  // a scanned base settles onto its rim, a curved patch onto its lowest strip
+  std::vector<Eigen::Vector3d> depths;
+  depths.reserve(touching.size());
+  for (const size_t k : touching) {
+    const RaySample& r = samples[k];
+    depths.emplace_back(r.p_E.x(), r.p_E.y(), captured ? -r.z_object : r.z_env - r.z_object);
+  }
+  // (on a modelled support, the cluster must be what touches: other parts of the object held
+  // lower elsewhere keep it off)
+  if (!captured) {
+    double deepest = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& d : depths) {
+      deepest = std::max(deepest, d.z());
+    }
+    if (deepest < lift - tolerance) {
+      return verdict;
+    }
+  }
+  const SettledSupport settled = settle_support(depths, q_E, tolerance, options.max_settle_tilt);
+  std::vector<Eigen::Vector2d> support;
+  for (const int32_t i : settled.points) {
+    support.push_back(depths[size_t(i)].head<2>());
+  }
+  const std::vector<Eigen::Vector2d> hull = convex_hull_2d(std::move(support));
+
+  // stability: the gravity line inside the support hull (Algorithm 1), the object settling by
+  // at most max_settle_tilt; or hanging
+  const double margin = convex_polygon_margin(hull, q_E);
+  verdict.margin = margin;
+  // a hang trusts the paper's rule (the object swings into balance) only when the object's
+  // cluster can hook the support, not being CONVEX; a convex patch must hold like a rest does
+  const PlacementKind kind = t < 0 ? PlacementKind::kHang : PlacementKind::kRest;
+  verdict.kind = kind;
+  // (and only when the environment's cluster lies within the object's: a handle around a bar,
+  // not a small patch of a box's edge under a wide board)
+  const bool hooks = kind == PlacementKind::kHang && o.convexity != Convexity::kConvex &&
+                     (rule.env_in_object || (rule.either && env_in_object()));
+  // (t: the CoG's height over the support along gravity; atan(margin / t) is the angle the
+  // object must be tipped through to fall)
+  const bool fragile =
+      kind == PlacementKind::kRest && std::atan2(margin, t) < options.min_tip_angle;
+  if (!hooks &&
+      (margin < options.min_margin - 1e-9 || settled.tilt > options.max_settle_tilt || fragile)) {
+    return verdict;
+  }
+
+  verdict.holds = true;
+  return verdict;
 }
 
 // the last tests of a candidate that held up (the touching pose X_WO lifted by `lift` along the
@@ -729,105 +844,16 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     }
   }
 
-  // support: the samples on both clusters where the touching object meets the environment
-  // (within the support tolerance of the largest overlap, or twice the environment's roughness
-  // under the object: a scanned table's bumps), and their convex hull. A curved or faceted
-  // cluster touches along its lowest part only and rolls when its CoG is not over that; a
-  // cluster held off the support by other parts of the object does not touch at all
-  double sum = 0, sum2 = 0;
-  int64_t count = 0;
-  for (const RaySample& r : samples) {
-    if (r.on_env) {
-      sum += r.z_env;
-      sum2 += r.z_env * r.z_env;
-      ++count;
-    }
-  }
-  const double mean = count > 0 ? sum / double(count) : 0.0;
-  const double roughness =
-      count > 1 ? std::sqrt(std::max(0.0, sum2 / double(count) - mean * mean)) : 0.0;
-  // (the roughness is noise only on a captured cloud; a modelled support's heights are its shape)
-  const bool captured = env.model().from_cloud;
-  const double tolerance =
-      captured ? std::max(options.support_tolerance, 2.0 * roughness) : options.support_tolerance;
-  // (on a captured support, measured from the 90th percentile of the overlaps, so that a single
-  // spike of its noise does not stand for the whole contact; elsewhere from the largest)
-  std::vector<double> gaps;
-  for (const RaySample& r : samples) {
-    if (r.on_env && r.on_object) {
-      gaps.push_back(r.z_env - r.z_object);
-    }
-  }
-  double contact = lift;
-  if (captured && !gaps.empty()) {
-    const size_t q = (gaps.size() * 9) / 10;
-    std::nth_element(gaps.begin(), gaps.begin() + ptrdiff_t(std::min(q, gaps.size() - 1)),
-                     gaps.end());
-    contact = gaps[std::min(q, gaps.size() - 1)];
-  }
-  std::vector<size_t> touching;
-  for (size_t k = 0; k < samples.size(); ++k) {
-    const RaySample& r = samples[k];
-    if (r.on_env && r.on_object && (!captured || r.z_env - r.z_object >= contact - tolerance)) {
-      touching.push_back(k);
-    }
-  }
-  if (touching.empty()) {
-    out.rejected_by = PlacementTest::kStability;
-    return out;
-  }
-
-  // the object rocks onto its lowest touching points about the gravity line
-  // (kernels/settle_support), by the overlap of object and support on a modelled support, by
-  // the object's own shape alone on a captured one (whose noise the percentile above forgives):
-  // a scanned base settles onto its rim, a curved patch onto its lowest strip
-  std::vector<Eigen::Vector3d> depths;
-  depths.reserve(touching.size());
-  for (const size_t k : touching) {
-    const RaySample& r = samples[k];
-    depths.emplace_back(r.p_E.x(), r.p_E.y(), captured ? -r.z_object : r.z_env - r.z_object);
-  }
-  // (on a modelled support, the cluster must be what touches: other parts of the object held
-  // lower elsewhere keep it off)
-  if (!captured) {
-    double deepest = -std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector3d& d : depths) {
-      deepest = std::max(deepest, d.z());
-    }
-    if (deepest < lift - tolerance) {
-      out.rejected_by = PlacementTest::kStability;
-      return out;
-    }
-  }
-  const SettledSupport settled = settle_support(depths, q_E, tolerance, options.max_settle_tilt);
-  std::vector<Eigen::Vector2d> support;
-  for (const int32_t i : settled.points) {
-    support.push_back(depths[size_t(i)].head<2>());
-  }
-  const std::vector<Eigen::Vector2d> hull = convex_hull_2d(std::move(support));
-
-  // stability: the gravity line inside the support hull (Algorithm 1), the object settling by
-  // at most max_settle_tilt; or hanging
-  const double margin = convex_polygon_margin(hull, q_E);
-  // a hang trusts the paper's rule (the object swings into balance) only when the object's
-  // cluster can hook the support, not being CONVEX; a convex patch must hold like a rest does
-  const PlacementKind kind = t < 0 ? PlacementKind::kHang : PlacementKind::kRest;
-  // (and only when the environment's cluster lies within the object's: a handle around a bar,
-  // not a small patch of a box's edge under a wide board)
-  const bool hooks = kind == PlacementKind::kHang && o.convexity != Convexity::kConvex &&
-                     (rule.env_in_object || (rule.either && env_in_object()));
-  // (t: the CoG's height over the support along gravity; atan(margin / t) is the angle the
-  // object must be tipped through to fall)
-  const bool fragile =
-      kind == PlacementKind::kRest && std::atan2(margin, t) < options.min_tip_angle;
-  if (!hooks &&
-      (margin < options.min_margin - 1e-9 || settled.tilt > options.max_settle_tilt || fragile)) {
+  // stability on the samples where the touching object meets the environment
+  const SupportVerdict support =
+      judge_support(samples, lift, env.model().from_cloud, o, rule, env_in_object, q_E, t, options);
+  if (!support.holds) {
     out.rejected_by = PlacementTest::kStability;
     return out;
   }
 
   // reach and collision at the touching pose; the placement when both pass
-  finish(object, env, c, o, e, X_WO, lift, kind, margin, options, X_OT, g_W, out);
+  finish(object, env, c, o, e, X_WO, lift, support.kind, support.margin, options, X_OT, g_W, out);
   return out;
 }
 
