@@ -345,6 +345,93 @@ Eigen::Isometry3d candidate_pose(const Cluster& o, const Eigen::Vector3d& n_E, c
   return X_WO;
 }
 
+// the ray samples of one candidate at X_WO: points of the common plane in the environment
+// cluster's coordinates, each cast down onto the environment and, where the object's surface
+// there is not known, up onto the object, within ray_window of the plane; `counter` counts the
+// rays cast
+class CandidateRays {
+ public:
+  CandidateRays(const PlacementModel& object, const PlacementModel& env, const Cluster& o,
+                const Cluster& e, bool facet, const Eigen::Isometry3d& X_WO,
+                const PlacementOptions& options, int64_t& counter)
+      : object_(object),
+        env_(env),
+        o_(o),
+        e_(e),
+        facet_(facet),
+        X_WO_(X_WO),
+        X_OW_(X_WO.inverse()),
+        options_(options),
+        h_(options.ray_window),
+        cos_coplanar_(std::cos(options.coplanar_angle)),
+        counter_(counter) {}
+
+  std::vector<RaySample> samples;
+
+  // rays for samples [begin, end): down onto the environment, and up onto the object for the
+  // samples whose object surface is not known (a cluster's own samples are on it)
+  void cast(size_t begin, size_t end) {
+    const Eigen::Vector3d& n_E = e_.n_M;
+    const double h = h_;
+    down_.clear();
+    upward_.clear();
+    for (size_t k = begin; k < end; ++k) {
+      const Eigen::Vector2d& p = samples[k].p_E;
+      const Eigen::Vector3d p_W = e_.p_MC + p.x() * e_.u_M + p.y() * e_.w_M;
+      down_.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
+      if (!samples[k].object_known) {
+        upward_.push_back({(X_OW_ * (p_W - h * n_E)).cast<float>(),
+                           (X_OW_.linear() * n_E).cast<float>(), float(2 * h)});
+      }
+    }
+    down_hits_.resize(down_.size());
+    up_hits_.resize(upward_.size());
+    env_.rays().intersect(down_, down_hits_);
+    object_.rays().intersect(upward_, up_hits_);
+    counter_ += int64_t(down_.size() + upward_.size());
+    // what each ray met: the environment cluster (or a face coplanar with it), the object's
+    // cluster (or, on a hull facet, wherever the object reaches its plane)
+    const std::vector<int32_t>& env_face_cluster = env_.clusters().face_cluster;
+    const std::vector<int32_t>& object_face_cluster = object_.clusters().face_cluster;
+    size_t u = 0;
+    for (size_t k = begin; k < end; ++k) {
+      RaySample& r = samples[k];
+      const RayScene::BatchHit& dh = down_hits_[k - begin];
+      if (dh.face >= 0) {
+        r.hit_env = true;
+        r.z_env = h - double(dh.t);
+        r.on_env = env_face_cluster[size_t(dh.face)] == e_.id ||
+                   (std::abs(r.z_env) <= options_.coplanar_slab &&
+                    env_.face_normal(dh.face).dot(n_E) >= cos_coplanar_);
+      }
+      if (!r.object_known) {
+        const RayScene::BatchHit& uh = up_hits_[u++];
+        if (uh.face >= 0) {
+          r.hit_object = true;
+          r.z_object = -h + double(uh.t);
+          r.on_object = object_face_cluster[size_t(uh.face)] == o_.id ||
+                        (std::abs(r.z_object) <= options_.coplanar_slab &&
+                         (facet_ || (X_WO_.linear() * object_.face_normal(uh.face)).dot(-n_E) >=
+                                        cos_coplanar_));
+        }
+      }
+    }
+  }
+
+ private:
+  const PlacementModel& object_;
+  const PlacementModel& env_;
+  const Cluster& o_;
+  const Cluster& e_;
+  const bool facet_;
+  const Eigen::Isometry3d X_WO_, X_OW_;
+  const PlacementOptions& options_;
+  const double h_, cos_coplanar_;
+  int64_t& counter_;
+  std::vector<RayScene::Ray> down_, upward_;
+  std::vector<RayScene::BatchHit> down_hits_, up_hits_;
+};
+
 // whether a rest (or a convex cluster's hang) of candidate c at X_WO may stand, judged before
 // any ray: its support lies within the object's surface near the common plane (slab_hull), so a
 // gravity line (meeting the plane at q_E, the CoG t above it) that misses that region's hull by
@@ -584,9 +671,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   }
 
   const Eigen::Isometry3d X_WO = candidate_pose(o, n_E, c);
-  const Eigen::Isometry3d X_OW = X_WO.inverse();
   const InclusionRule rule = inclusion_rule(o.convexity, e.convexity, options.full_support);
-  const double h = options.ray_window;
 
   // where the gravity line through the CoG meets the common plane (behind it: hanging), in the
   // environment cluster's coordinates
@@ -604,11 +689,12 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   }
 
   // the object cluster's samples on the common plane, in the environment cluster's coordinates
-  std::vector<RaySample> samples;
+  const bool facet = object.is_hull_facet(c.object_cluster);
+  CandidateRays rays(object, env, o, e, facet, X_WO, options, out.rays);
+  std::vector<RaySample>& samples = rays.samples;
   const std::vector<SurfaceSample>& object_samples = object.samples(c.object_cluster);
   samples.reserve(object_samples.size() + 256);
   const PlaneFrame plane_O = object.plane(c.object_cluster);
-  const bool facet = object.is_hull_facet(c.object_cluster);
   for (const SurfaceSample& s : object_samples) {
     const Eigen::Vector3d p_W =
         X_WO * (plane_O.origin + s.uw.x() * plane_O.u + s.uw.y() * plane_O.w);
@@ -630,57 +716,6 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     return out;
   }
 
-  // rays for samples [begin, end): down onto the environment, and up onto the object for the
-  // environment's own samples (the object's are on their cluster by construction)
-  const double cos_coplanar = std::cos(options.coplanar_angle);
-  const std::vector<int32_t>& env_face_cluster = env.clusters().face_cluster;
-  const std::vector<int32_t>& object_face_cluster = object.clusters().face_cluster;
-  auto on_plane = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector3d(e.p_MC + p.x() * e.u_M + p.y() * e.w_M);
-  };
-  std::vector<RayScene::Ray> down, upward;
-  std::vector<RayScene::BatchHit> down_hits, up_hits;
-  auto cast = [&](size_t begin, size_t end) {
-    down.clear();
-    upward.clear();
-    for (size_t k = begin; k < end; ++k) {
-      const Eigen::Vector3d p_W = on_plane(samples[k].p_E);
-      down.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
-      if (!samples[k].object_known) {
-        upward.push_back({(X_OW * (p_W - h * n_E)).cast<float>(),
-                          (X_OW.linear() * n_E).cast<float>(), float(2 * h)});
-      }
-    }
-    down_hits.resize(down.size());
-    up_hits.resize(upward.size());
-    env.rays().intersect(down, down_hits);
-    object.rays().intersect(upward, up_hits);
-    out.rays += int64_t(down.size() + upward.size());
-    size_t u = 0;
-    for (size_t k = begin; k < end; ++k) {
-      RaySample& r = samples[k];
-      const RayScene::BatchHit& dh = down_hits[k - begin];
-      if (dh.face >= 0) {
-        r.hit_env = true;
-        r.z_env = h - double(dh.t);
-        r.on_env = env_face_cluster[size_t(dh.face)] == e.id ||
-                   (std::abs(r.z_env) <= options.coplanar_slab &&
-                    env.face_normal(dh.face).dot(n_E) >= cos_coplanar);
-      }
-      if (!r.object_known) {
-        const RayScene::BatchHit& uh = up_hits[u++];
-        if (uh.face >= 0) {
-          r.hit_object = true;
-          r.z_object = -h + double(uh.t);
-          // on a hull facet wherever the object reaches its plane, at any slope (a corner)
-          r.on_object =
-              object_face_cluster[size_t(uh.face)] == o.id ||
-              (std::abs(r.z_object) <= options.coplanar_slab &&
-               (facet || (X_WO.linear() * object.face_normal(uh.face)).dot(-n_E) >= cos_coplanar));
-        }
-      }
-    }
-  };
   const double allowed_misses = options.inclusion_tolerance * double(n_object);
 
   // the object's samples first, 32 at a time (boundary vertices lead, and miss first): a
@@ -688,7 +723,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   int64_t object_misses = 0;
   for (size_t begin = 0; begin < n_object; begin += 32) {
     const size_t end = std::min(n_object, begin + 32);
-    cast(begin, end);
+    rays.cast(begin, end);
     for (size_t k = begin; k < end; ++k) {
       object_misses += samples[k].on_env ? 0 : 1;
     }
@@ -751,7 +786,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
         }
       }
       if (!env_side) {
-        cast(n_object, samples.size());
+        rays.cast(n_object, samples.size());
       } else {
         // farthest across first (the columns' order), where a too-wide environment shows; 64
         // at a time, ending once more have missed than the tolerance allows of all of them
@@ -759,7 +794,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
         int64_t misses = 0;
         for (size_t begin = n_object; begin < samples.size(); begin += 64) {
           const size_t end = std::min(samples.size(), begin + 64);
-          cast(begin, end);
+          rays.cast(begin, end);
           for (size_t k = begin; k < end; ++k) {
             const double a = (samples[k].p_E - rect.center).dot(A);
             misses += samples[k].on_env && !samples[k].on_object && a >= mid_lo && a <= mid_hi;
@@ -835,7 +870,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
                          fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo));
         }
       }
-      cast(first, samples.size());
+      rays.cast(first, samples.size());
       for (size_t k = first; k < samples.size(); ++k) {
         if (samples[k].hit_env && samples[k].hit_object) {
           lift = std::max(lift, samples[k].z_env - samples[k].z_object);
