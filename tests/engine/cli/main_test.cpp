@@ -49,6 +49,22 @@ CliRun plinth(const std::string& args, const std::string& prefix = "") {
   return r;
 }
 
+// every row of a table of the store `db` (plinth export --jsonl), times aside
+std::vector<nlohmann::json> store_rows(const std::string& db, const std::string& table = "jobs") {
+  const CliRun r = plinth("export " + db + " --jsonl --table " + table);
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::vector<nlohmann::json> out;
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    for (const char* time : {"time_s", "load_s", "cluster_s"}) {
+      j.erase(time);
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
 TEST(Cli, MalformedFilesExitTwoNamingTheFile) {
   const std::string dir = std::string(PLINTH_TEST_DATA) + "/bad/";
   std::ifstream manifest(dir + "expected.tsv");
@@ -408,19 +424,8 @@ TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
   const CliRun finished = plinth(args + killed);
   ASSERT_EQ(finished.code, 0) << finished.err;
   // the same rows, times aside
-  const auto rows = [&](const std::string& db) {
-    const CliRun r = plinth("export " + db + " --jsonl");
-    EXPECT_EQ(r.code, 0) << r.err;
-    std::vector<nlohmann::json> out;
-    std::istringstream in(r.out);
-    for (std::string line; std::getline(in, line);) {
-      nlohmann::json j = nlohmann::json::parse(line);
-      j.erase("time_s");
-      out.push_back(j);
-    }
-    return out;
-  };
-  const auto a = rows(whole), b = rows(killed);
+
+  const auto a = store_rows(whole), b = store_rows(killed);
   EXPECT_GT(a.size(), 100u);
   EXPECT_EQ(a, b);
   // CSV export: a header and a line per job
@@ -445,7 +450,7 @@ TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
   const std::string joined = (test::temp_dir() / "joined.db").string();
   const CliRun merged = plinth("merge --db " + joined + parts);
   ASSERT_EQ(merged.code, 0) << merged.err;
-  EXPECT_EQ(rows(joined), a);
+  EXPECT_EQ(store_rows(joined), a);
   EXPECT_EQ(plinth(args + joined + " --shard 3/2").code, 2);
   EXPECT_EQ(plinth("sweep --objects gen:cube --envs gen:table --clicks grid:x --db " + killed).code,
             2);
@@ -619,21 +624,7 @@ TEST(Cli, SweepUnderMpirunEqualsOneProcess) {
   const std::string args =
       "sweep --objects gen:cube gen:mug --envs gen:table gen:shelf --clicks grid:0.15 "
       "--no-clearance --batch 8 --db ";
-  // every row of a store's table, times aside
-  const auto rows = [&](const std::string& db, const std::string& table) {
-    const CliRun r = plinth("export " + db + " --jsonl --table " + table);
-    EXPECT_EQ(r.code, 0) << r.err;
-    std::vector<nlohmann::json> out;
-    std::istringstream in(r.out);
-    for (std::string line; std::getline(in, line);) {
-      nlohmann::json j = nlohmann::json::parse(line);
-      for (const char* time : {"time_s", "load_s", "cluster_s"}) {
-        j.erase(time);
-      }
-      out.push_back(j);
-    }
-    return out;
-  };
+
   const std::string one = (test::temp_dir() / "one.db").string(),
                     two = (test::temp_dir() / "two.db").string(),
                     ranks = (test::temp_dir() / "ranks.db").string();
@@ -646,13 +637,13 @@ TEST(Cli, SweepUnderMpirunEqualsOneProcess) {
   const CliRun mpi = plinth(args + ranks, mpirun);
   ASSERT_EQ(mpi.code, 0) << mpi.out << mpi.err;
   EXPECT_THAT(mpi.out, HasSubstr("2 MPI ranks"));
-  const auto jobs = rows(one, "jobs");
+  const auto jobs = store_rows(one, "jobs");
   EXPECT_GT(jobs.size(), 100u);
-  EXPECT_EQ(rows(two, "jobs"), jobs);
-  EXPECT_EQ(rows(ranks, "jobs"), jobs);
-  EXPECT_EQ(rows(ranks, "models"), rows(one, "models"));
+  EXPECT_EQ(store_rows(two, "jobs"), jobs);
+  EXPECT_EQ(store_rows(ranks, "jobs"), jobs);
+  EXPECT_EQ(store_rows(ranks, "models"), store_rows(one, "models"));
   // each rank kept its store, holding every other job
-  const auto first = rows(ranks + ".rank-1-of-2", "jobs");
+  const auto first = store_rows(ranks + ".rank-1-of-2", "jobs");
   ASSERT_EQ(first.size(), (jobs.size() + 1) / 2);
   EXPECT_EQ(first[1]["id"], 2);
   // a rerun resumes from the rank stores: nothing left to run
@@ -669,7 +660,7 @@ TEST(Cli, SweepUnderMpirunEqualsOneProcess) {
   EXPECT_NE(other.code, 0);
   EXPECT_THAT(other.err, HasSubstr("another sweep"));
   EXPECT_THAT(other.err, HasSubstr("nothing merged"));
-  EXPECT_EQ(rows(ranks, "jobs"), jobs);
+  EXPECT_EQ(store_rows(ranks, "jobs"), jobs);
 #endif
 }
 
