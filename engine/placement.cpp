@@ -1022,14 +1022,14 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
     }
   }
 
-  // candidates: each pair, the object cluster's CoG on the projected click and on the ECoG,
-  // turned about the normal in yaw_steps
+  // candidates: each pair, the object cluster's CoG on the projected click and (unless
+  // click_only) on the ECoG, turned about the normal in yaw_steps
   std::vector<Candidate> candidates;
   for (const int32_t e : result.env_clusters) {
     const Cluster& ke = env_clusters[size_t(e)];
     const Eigen::Vector3d p_WClickOnPlane = p_WClick - (p_WClick - ke.p_MC).dot(ke.n_M) * ke.n_M;
     std::vector<std::pair<bool, Eigen::Vector3d>> targets = {{true, p_WClickOnPlane}};
-    if ((ke.p_MC - p_WClickOnPlane).norm() > 1e-9) {
+    if (!options.click_only && (ke.p_MC - p_WClickOnPlane).norm() > 1e-9) {
       targets.emplace_back(false, ke.p_MC);
     }
     for (const int32_t o : result.object_clusters) {

@@ -145,6 +145,10 @@ struct PlacementOptions {
   /// Put every candidate through every test and report all feasible placements; otherwise stop
   /// at the first feasible candidate in rank order (as the paper's planner does).
   bool all = false;
+  /// Only the candidates with the object cluster's CoG on the projected click (none aimed at an
+  /// environment cluster's CoG): whether the object can go at the click itself, as a heatmap
+  /// asks of each cell.
+  bool click_only = false;
   /// The collision test lifts the touching pose this far along the contact normal, metres.
   double lift_margin = 1e-3;
   /// The click must lie within this distance of the environment's surface, metres.

@@ -109,8 +109,8 @@ std::string fingerprint(const SweepSpec& spec,
                    o.min_margin, o.min_tip_angle, o.max_settle_tilt, o.contact_tolerance}) {
     f.add(v);
   }
-  for (int v :
-       {o.yaw_steps, int(o.all), int(o.full_support), int(o.clearance), int(o.reach.has_value())}) {
+  for (int v : {o.yaw_steps, int(o.all), int(o.full_support), int(o.clearance),
+                int(o.reach.has_value()), int(o.click_only)}) {
     f.add(v);
   }
   f.add(uint64_t(o.contact_points_O.size()));

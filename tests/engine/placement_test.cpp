@@ -84,6 +84,28 @@ TEST(Placement, CubeOnATableRestsOnEachFaceAtFourYawsAtTheClick) {
   EXPECT_EQ(first.evaluated, 1);
 }
 
+TEST(Placement, ClickOnlyTriesOnlyThePosesAtTheClick) {
+  const auto cube = prepare("gen:cube");
+  const auto table = prepare("gen:table");
+  PlacementOptions options;
+  options.all = true;
+  options.click_only = true;
+  // the 24 poses at the click, none at the table top's centre
+  const PlacementResult r = place(*cube, *table, {0.1, 0.05, 0.75}, options);
+  EXPECT_EQ(r.candidates, 24);
+  ASSERT_EQ(r.placements.size(), 24u);
+  for (const Placement& p : r.placements) {
+    EXPECT_TRUE(p.at_click);
+  }
+  // a click whose own poses all hang off the edge finds nothing, though the centre would hold
+  const Eigen::Vector3d over_edge(0.5995, 0.0, 0.75);  // CoG 0.5 mm inside the top's edge
+  const PlacementResult off = place(*cube, *table, over_edge, options);
+  EXPECT_TRUE(off.placements.empty());
+  EXPECT_EQ(off.rejected[size_t(PlacementTest::kStability)], 24);
+  options.click_only = false;
+  EXPECT_EQ(place(*cube, *table, over_edge, options).placements.size(), 24u);
+}
+
 TEST(Placement, BoxOverAHoleLargerThanItsFootHasNothingUnderIt) {
   const auto box = prepare("gen:box:x=0.06,y=0.06,z=0.04");
   const auto plate = prepare("gen:plate_with_hole");  // hole 0.1 at the centre
