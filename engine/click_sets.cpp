@@ -105,6 +105,59 @@ std::string click_set_text(const ClickSet& set) {
   return out.str();
 }
 
+nlohmann::json click_set_json(const ClickSet& set) {
+  const char* kinds[] = {"grid", "random", "points"};
+  nlohmann::json points = nlohmann::json::array();
+  for (const Eigen::Vector3d& p : set.points) {
+    points.push_back({p.x(), p.y(), p.z()});
+  }
+  nlohmann::json region;
+  if (set.region) {
+    const Eigen::Vector3d lo = set.region->min(), hi = set.region->max();
+    region = {{lo.x(), lo.y(), lo.z()}, {hi.x(), hi.y(), hi.z()}};
+  }
+  return {{"kind", kinds[int(set.kind)]},
+          {"spacing", set.spacing},
+          {"count", set.count},
+          {"seed", set.seed},
+          {"points", points},
+          {"max_slope", set.max_slope},
+          {"region", region}};
+}
+
+ClickSet click_set_from_json(const nlohmann::json& j) {
+  const auto point = [](const nlohmann::json& p) {
+    const auto xyz = p.get<std::vector<double>>();
+    if (xyz.size() != 3) {
+      throw std::invalid_argument("a click set's point is 3 numbers");
+    }
+    return Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  };
+  try {
+    ClickSet set;
+    const std::string kind = j.at("kind").get<std::string>();
+    if (kind != "grid" && kind != "random" && kind != "points") {
+      throw std::invalid_argument("a click set's kind is grid, random or points, not " + kind);
+    }
+    set.kind = kind == "grid"     ? ClickSet::Kind::kGrid
+               : kind == "random" ? ClickSet::Kind::kRandom
+                                  : ClickSet::Kind::kPoints;
+    set.spacing = j.at("spacing").get<double>();
+    set.count = j.at("count").get<int>();
+    set.seed = j.at("seed").get<uint64_t>();
+    for (const nlohmann::json& p : j.at("points")) {
+      set.points.push_back(point(p));
+    }
+    set.max_slope = j.at("max_slope").get<double>();
+    if (!j.at("region").is_null()) {
+      set.region = Eigen::AlignedBox3d(point(j.at("region").at(0)), point(j.at("region").at(1)));
+    }
+    return set;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("a click set's description is malformed: ") + e.what());
+  }
+}
+
 std::vector<Eigen::Vector3d> clicks_for(const PlacementModel& env, const ClickSet& set,
                                         const Eigen::Vector3d& gravity_W, int env_index) {
   const Mesh& mesh = env.model().mesh;

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,8 +33,16 @@ struct ClickSet {
 /// naming what is wrong.
 ClickSet parse_click_set(const std::string& text);
 
-/// The text parse_click_set reads back into `set` (its fingerprint in a store).
+/// A text naming every setting of `set` (its fingerprint in a store; parse_click_set reads
+/// back the part before the first space).
 std::string click_set_text(const ClickSet& set);
+
+/// `set` as JSON: {"kind": "grid"|"random"|"points", "spacing", "count", "seed", "points",
+/// "max_slope" (radians), "region": [[x, y, z], [x, y, z]] or null}.
+nlohmann::json click_set_json(const ClickSet& set);
+
+/// The click set click_set_json described; throws std::invalid_argument when malformed.
+ClickSet click_set_from_json(const nlohmann::json& j);
 
 /// The clicks of `set` on `env`, in a fixed order. grid: the grid lines of `spacing` across the
 /// environment's box seen along gravity (clipped to the region; cells centred on the box), each

@@ -246,6 +246,102 @@ void ResultStore::put_jobs(const std::vector<JobRow>& jobs) {
   exec("COMMIT");
 }
 
+std::vector<JobRow> ResultStore::jobs() const {
+  Statement q(db_, "SELECT * FROM jobs ORDER BY id", path_);
+  const auto real = [&](int c) {
+    return sqlite3_column_type(q.s, c) == SQLITE_NULL ? std::nan("")
+                                                      : sqlite3_column_double(q.s, c);
+  };
+  const auto text = [&](int c) {
+    const unsigned char* t = sqlite3_column_text(q.s, c);
+    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+  };
+  std::vector<JobRow> out;
+  int rc;
+  while ((rc = sqlite3_step(q.s)) == SQLITE_ROW) {
+    // the job and its click (columns in the schema's order)
+    JobRow j;
+    j.id = sqlite3_column_int64(q.s, 0);
+    j.object = sqlite3_column_int(q.s, 1);
+    j.env = sqlite3_column_int(q.s, 2);
+    j.click = sqlite3_column_int(q.s, 3);
+    j.p_WClick = {real(4), real(5), real(6)};
+    j.placements = sqlite3_column_int64(q.s, 7);
+    // the best placement, when there is one
+    j.has_best = sqlite3_column_type(q.s, 8) != SQLITE_NULL;
+    if (j.has_best) {
+      Placement& p = j.best;
+      p.kind = text(8) == "hang" ? PlacementKind::kHang : PlacementKind::kRest;
+      p.object_cluster = sqlite3_column_int(q.s, 10);
+      p.hull_facet = sqlite3_column_int(q.s, 11);
+      p.env_cluster = sqlite3_column_int(q.s, 12);
+      p.X_WO = Eigen::Isometry3d::Identity();
+      p.X_WO.linear() =
+          Eigen::Quaterniond(real(19), real(16), real(17), real(18)).toRotationMatrix();
+      p.X_WO.translation() = Eigen::Vector3d(real(13), real(14), real(15));
+      p.margin = real(20);
+      p.clearance = real(21);
+      p.click_distance = real(22);
+      p.at_click = sqlite3_column_int(q.s, 23) != 0;
+      p.yaw = real(24) * M_PI / 180.0;
+    }
+    // the counts, the time and the error
+    for (int t = 0; t < kPlacementTests; ++t) {
+      j.rejected[size_t(t)] = sqlite3_column_int64(q.s, 26 + t);
+    }
+    j.candidates = sqlite3_column_int64(q.s, 31);
+    j.evaluated = sqlite3_column_int64(q.s, 32);
+    j.time_s = real(33);
+    j.error = text(34);
+    out.push_back(std::move(j));
+  }
+  if (rc != SQLITE_DONE) {
+    throw InputError(path_.string(), std::string("result store: ") + sqlite3_errmsg(db_));
+  }
+  return out;
+}
+
+std::vector<ModelRow> ResultStore::models() const {
+  Statement q(db_,
+              "SELECT id, role, source, class, triangles, clusters, load_s, cluster_s, cache, "
+              "repairs, error FROM models ORDER BY role DESC, id",
+              path_);
+  const auto text = [&](int c) {
+    const unsigned char* t = sqlite3_column_text(q.s, c);
+    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+  };
+  std::vector<ModelRow> out;
+  int rc;
+  while ((rc = sqlite3_step(q.s)) == SQLITE_ROW) {
+    ModelRow m;
+    m.id = sqlite3_column_int(q.s, 0);
+    m.role = text(1);
+    m.source = text(2);
+    m.model_class = text(3);
+    m.triangles = sqlite3_column_int64(q.s, 4);
+    m.clusters = sqlite3_column_int64(q.s, 5);
+    m.load_s = sqlite3_column_double(q.s, 6);
+    m.cluster_s = sqlite3_column_double(q.s, 7);
+    m.cache = text(8);
+    m.repairs = text(9);
+    m.error = text(10);
+    out.push_back(std::move(m));
+  }
+  if (rc != SQLITE_DONE) {
+    throw InputError(path_.string(), std::string("result store: ") + sqlite3_errmsg(db_));
+  }
+  return out;
+}
+
+void ResultStore::put_value(const std::string& key, const std::string& text) {
+  Statement put(db_, "INSERT OR REPLACE INTO sweep (key, value) VALUES (?1, ?2)", path_);
+  bind_text(put.s, 1, key);
+  bind_text(put.s, 2, text);
+  if (sqlite3_step(put.s) != SQLITE_DONE) {
+    throw InputError(path_.string(), std::string("result store: ") + sqlite3_errmsg(db_));
+  }
+}
+
 MergeSummary merge_stores(const std::filesystem::path& output,
                           const std::vector<std::filesystem::path>& inputs) {
   MergeSummary summary;
@@ -287,7 +383,8 @@ void ResultStore::merge_from(const std::filesystem::path& in) {
   try {
     exec(
         "BEGIN; INSERT OR IGNORE INTO jobs SELECT * FROM source.jobs; "
-        "INSERT OR REPLACE INTO models SELECT * FROM source.models; COMMIT;");
+        "INSERT OR REPLACE INTO models SELECT * FROM source.models; "
+        "INSERT OR IGNORE INTO sweep SELECT * FROM source.sweep; COMMIT;");
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     sqlite3_exec(db_, "DETACH DATABASE source", nullptr, nullptr, nullptr);

@@ -69,10 +69,19 @@ class ResultStore {
   void put_jobs(const std::vector<JobRow>& jobs);
   /// Number of job rows.
   int64_t job_count() const;
+  /// Every job row, by id, as put_jobs took them (a stored NULL reads as NaN; the joints of a
+  /// reached placement are not kept).
+  std::vector<JobRow> jobs() const;
+  /// Every model row: the objects', then the environments', each by id.
+  std::vector<ModelRow> models() const;
+  /// Record a value of the sweep table beside the ones bind keeps (a description of the sweep,
+  /// such as how its models load again), replacing an earlier one of the key.
+  void put_value(const std::string& key, const std::string& text);
   /// A value of the sweep table ("fingerprint", "jobs", "shard"); "" when absent.
   std::string value(const std::string& key) const;
-  /// Copy every row of the store at `in` that this one lacks (models: replaced), in one
-  /// transaction; the caller checks that both hold the same sweep.
+  /// Copy every row of the store at `in` that this one lacks (models: replaced; the sweep
+  /// table's descriptions: kept where this one has them), in one transaction; the caller checks
+  /// that both hold the same sweep.
   void merge_from(const std::filesystem::path& in);
   const std::filesystem::path& path() const { return path_; }
 

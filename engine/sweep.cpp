@@ -55,7 +55,7 @@ struct JobRef {
 
 // the fingerprint of a sweep: its models' sources and meshes, its clicks and options
 std::string fingerprint(const SweepSpec& spec,
-                        const std::vector<std::unique_ptr<PlacementModel>>& models,
+                        const std::vector<std::shared_ptr<const PlacementModel>>& models,
                         const std::vector<std::vector<Eigen::Vector3d>>& clicks) {
   Fnv f;
   const auto add_text = [&](const std::string& s) {
@@ -142,7 +142,7 @@ std::string fingerprint(const SweepSpec& spec,
 
 // run one job
 JobRow run_job(int64_t id, const JobRef& ref, const SweepSpec& spec,
-               const std::vector<std::unique_ptr<PlacementModel>>& models,
+               const std::vector<std::shared_ptr<const PlacementModel>>& models,
                const std::vector<ModelRow>& rows,
                const std::vector<std::vector<Eigen::Vector3d>>& clicks,
                const std::vector<PlacementOptions>& object_place, PlacementMemo* memo) {
@@ -186,7 +186,85 @@ JobRow run_job(int64_t id, const JobRef& ref, const SweepSpec& spec,
   return row;
 }
 
+// a pose as its 16 numbers (column-major), and back
+nlohmann::json pose_json(const Eigen::Isometry3d& X) {
+  return std::vector<double>(X.matrix().data(), X.matrix().data() + 16);
+}
+
+Eigen::Isometry3d pose_from_json(const nlohmann::json& j) {
+  const auto numbers = j.get<std::vector<double>>();
+  if (numbers.size() != 16) {
+    throw std::invalid_argument("a pose is 16 numbers, not " + std::to_string(numbers.size()));
+  }
+  Eigen::Isometry3d X;
+  std::copy(numbers.begin(), numbers.end(), X.matrix().data());
+  return X;
+}
+
 }  // namespace
+
+nlohmann::json sweep_model_json(const SweepModel& m) {
+  const LoadOptions& o = m.load;
+  nlohmann::json j = {{"source", m.source},
+                      {"load",
+                       {{"parts", o.parts == PartMode::kKeep ? "keep" : "merge"},
+                        {"weld_tolerance", o.weld_tolerance},
+                        {"scale", o.scale},
+                        {"longest_side", o.longest_side},
+                        {"strict", o.strict},
+                        {"max_edge", o.grid.max_edge},
+                        {"max_depth_jump", o.grid.max_depth_jump}}}};
+  nlohmann::json parts = nlohmann::json::array();
+  for (const ScenePart& part : m.parts) {
+    parts.push_back(
+        {{"source", part.source}, {"pose", pose_json(part.X_WP)}, {"scale", part.scale}});
+  }
+  j["parts"] = parts;
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const Eigen::Vector3d& p : m.contact_points_O) {
+    contacts.push_back({p.x(), p.y(), p.z()});
+  }
+  j["contacts"] = contacts;
+  j["grasp"] = m.X_OT ? pose_json(*m.X_OT) : nlohmann::json();
+  j["clicks"] = m.clicks ? click_set_json(*m.clicks) : nlohmann::json();
+  return j;
+}
+
+SweepModel sweep_model_from_json(const nlohmann::json& j) {
+  try {
+    SweepModel m;
+    m.source = j.at("source").get<std::string>();
+    const nlohmann::json& o = j.at("load");
+    m.load.parts = o.at("parts").get<std::string>() == "keep" ? PartMode::kKeep : PartMode::kMerge;
+    m.load.weld_tolerance = o.at("weld_tolerance").get<double>();
+    m.load.scale = o.at("scale").get<double>();
+    m.load.longest_side = o.at("longest_side").get<double>();
+    m.load.strict = o.at("strict").get<bool>();
+    m.load.grid.max_edge = o.at("max_edge").get<double>();
+    m.load.grid.max_depth_jump = o.at("max_depth_jump").get<double>();
+    for (const nlohmann::json& part : j.at("parts")) {
+      m.parts.push_back({part.at("source").get<std::string>(), pose_from_json(part.at("pose")),
+                         part.at("scale").get<double>()});
+    }
+    for (const nlohmann::json& p : j.at("contacts")) {
+      const auto xyz = p.get<std::vector<double>>();
+      if (xyz.size() != 3) {
+        throw std::invalid_argument("a contact point is 3 numbers");
+      }
+      m.contact_points_O.emplace_back(xyz[0], xyz[1], xyz[2]);
+    }
+    if (!j.at("grasp").is_null()) {
+      m.X_OT = pose_from_json(j.at("grasp"));
+    }
+    if (!j.at("clicks").is_null()) {
+      m.clicks = click_set_from_json(j.at("clicks"));
+    }
+    return m;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("a sweep model's description is malformed: ") +
+                                e.what());
+  }
+}
 
 std::vector<SweepModel> sweep_models(const std::vector<std::string>& sources,
                                      const LoadOptions& load) {
@@ -248,7 +326,7 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
 
   // the models, each loaded and clustered once; a failure is its row's error
   const size_t n_objects = spec.objects.size(), n = n_objects + spec.envs.size();
-  std::vector<std::unique_ptr<PlacementModel>> models(n);
+  std::vector<std::shared_ptr<const PlacementModel>> models(n);
   std::vector<ModelRow> rows(n);
   tbb::parallel_for(size_t(0), n, [&](size_t i) {
     ModelRow& row = rows[i];
@@ -260,10 +338,14 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
     const auto t0 = std::chrono::steady_clock::now();
     try {
       row.model_class = source.parts.empty() ? psb_class(source.source) : "";
-      models[i] = source.parts.empty()
-                      ? load_placement_model(source.source, source.load, spec.cache_dir)
-                      : prepare_placement_model(
-                            load_scene(source.parts, source.source, source.load), spec.cache_dir);
+      if (source.prepared) {
+        models[i] = source.prepared;
+      } else if (source.parts.empty()) {
+        models[i] = load_placement_model(source.source, source.load, spec.cache_dir);
+      } else {
+        models[i] = prepare_placement_model(load_scene(source.parts, source.source, source.load),
+                                            spec.cache_dir);
+      }
       const PlacementModel& m = *models[i];
       row.triangles = m.model().mesh.F.rows();
       row.clusters = int64_t(m.clusters().clusters.size());
@@ -318,6 +400,24 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
       spec.shards > 1 ? std::to_string(spec.shard + 1) + "/" + std::to_string(spec.shards) : "";
   store.bind(fingerprint(spec, models, clicks), summary.sweep_jobs, shard);
   store.put_models(rows);
+  // and how to see it again: the models as they load, the clicks, gravity, the switches
+  nlohmann::json described = {
+      {"objects", nlohmann::json::array()},
+      {"envs", nlohmann::json::array()},
+      {"clicks", click_set_json(spec.clicks)},
+      {"gravity", {spec.place.gravity_W.x(), spec.place.gravity_W.y(), spec.place.gravity_W.z()}},
+      {"yaw_steps", spec.place.yaw_steps},
+      {"all", spec.place.all},
+      {"full_support", spec.place.full_support},
+      {"click_only", spec.place.click_only},
+      {"robot", spec.place.reach.has_value()}};
+  for (const SweepModel& m : spec.objects) {
+    described["objects"].push_back(sweep_model_json(m));
+  }
+  for (const SweepModel& m : spec.envs) {
+    described["envs"].push_back(sweep_model_json(m));
+  }
+  store.put_value("spec", described.dump());
   const std::vector<bool> done = store.done(summary.sweep_jobs);
   std::vector<int64_t> pending;
   for (int64_t id = spec.shard; id < summary.sweep_jobs; id += spec.shards) {

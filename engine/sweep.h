@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,7 +34,18 @@ struct SweepModel {
   std::optional<Eigen::Isometry3d> X_OT;
   /// Environments: its own clicks (unset: the sweep's).
   std::optional<ClickSet> clicks;
+  /// When set: the model already loaded, clustered and prepared from the above (the sweep uses
+  /// it as it is, as a heatmap does with the environment it renders).
+  std::shared_ptr<const PlacementModel> prepared;
 };
+
+/// How a sweep model loads again, as JSON: its source, load options, scene parts, contacts,
+/// grasp and own clicks (a store keeps it for its report).
+nlohmann::json sweep_model_json(const SweepModel& model);
+
+/// The sweep model that sweep_model_json described; throws std::invalid_argument naming what is
+/// malformed.
+SweepModel sweep_model_from_json(const nlohmann::json& j);
 
 /// The sweep models of `sources`, each with the load options `load`.
 std::vector<SweepModel> sweep_models(const std::vector<std::string>& sources,
@@ -78,7 +91,9 @@ std::vector<std::string> expand_model_paths(const std::vector<std::string>& path
 /// environment, each of its clicks, each object) numbered in that order, those the store lacks
 /// run on the TBB pool, their rows committed `batch` at a time as they finish. The rows do not
 /// depend on the thread count (times aside). `progress` is called after each commit, one call
-/// at a time.
+/// at a time. The store's sweep table also keeps the description "spec": each model's
+/// sweep_model_json under "objects" and "envs", the click set's text, gravity and the search's
+/// switches.
 SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
                        const std::function<void(const SweepProgress&)>& progress = {});
 

@@ -84,5 +84,21 @@ TEST(ClickSets, AGridRegionKeepsOnlyTheClicksInsideIt) {
   EXPECT_TRUE(clicks_for(*shelf, set, Eigen::Vector3d(0, 0, -1), 0).empty());
 }
 
+TEST(ClickSets, JsonReadsBackEverySetting) {
+  for (const char* text : {"grid:0.05", "random:7:42", "0.1,0.2,0.75;0.3,0.4,0.75"}) {
+    ClickSet set = parse_click_set(text);
+    set.max_slope = 0.25;
+    set.region = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -2, 0), Eigen::Vector3d(1, 2, 3));
+    const ClickSet back = click_set_from_json(click_set_json(set));
+    EXPECT_EQ(click_set_text(back), click_set_text(set)) << text;
+    EXPECT_EQ(back.points, set.points);
+  }
+  nlohmann::json bad = click_set_json(parse_click_set("grid:0.05"));
+  bad["kind"] = "spiral";
+  EXPECT_THROW(click_set_from_json(bad), std::invalid_argument);
+  bad.erase("kind");
+  EXPECT_THROW(click_set_from_json(bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace plinth

@@ -154,6 +154,76 @@ TEST(Sweep, ShardsMergedEqualTheWholeSweep) {
   }
 }
 
+TEST(Sweep, TheStoreReadsBackItsRowsAndHowItsModelsLoad) {
+  SweepSpec spec = small_sweep();
+  spec.objects[1].load.longest_side = 0.15;
+  spec.objects[1].contact_points_O = {{0.0, 0.0, 0.0}};
+  spec.envs[1].parts = {{"gen:shelf", Eigen::Isometry3d(Eigen::Translation3d(1, 2, 0)), 0.5}};
+  spec.envs[1].source = "a posed shelf";
+  spec.envs[1].clicks = parse_click_set("random:5:3");
+  const fs::path db = test::temp_dir() / "readback.db";
+  run_into(spec, db);
+  const ResultStore store(db);
+  // the job rows as the export has them
+  const std::vector<JobRow> jobs = store.jobs();
+  const auto exported = rows_without_times(db, "jobs");
+  ASSERT_EQ(jobs.size(), exported.size());
+  int64_t found = 0;
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    const JobRow& j = jobs[k];
+    const nlohmann::json& e = exported[k];
+    EXPECT_EQ(j.id, e["id"].get<int64_t>());
+    EXPECT_EQ(j.env, e["env"].get<int>());
+    EXPECT_EQ(j.placements, e["placements"].get<int64_t>());
+    EXPECT_EQ(j.rejected[size_t(PlacementTest::kStability)],
+              e["rejected_stability"].get<int64_t>());
+    EXPECT_EQ(j.error.empty(), e["error"].is_null());
+    EXPECT_EQ(j.has_best, !e["x"].is_null());
+    if (j.has_best) {
+      ++found;
+      EXPECT_DOUBLE_EQ(j.best.margin, e["margin"].get<double>());
+      EXPECT_DOUBLE_EQ(j.best.X_WO.translation().z(), e["z"].get<double>());
+      EXPECT_NEAR(Eigen::Quaterniond(j.best.X_WO.linear()).w(), e["qw"].get<double>(), 1e-12);
+    }
+  }
+  EXPECT_GT(found, 0);
+  const std::vector<ModelRow> models = store.models();
+  ASSERT_EQ(models.size(), 5u);
+  EXPECT_EQ(models[1].source, "gen:mug");
+  EXPECT_EQ(models[4].source, "a posed shelf");
+  EXPECT_NE(models[2].error.find("missing.off"), std::string::npos);
+  // the description: each model as it loads again
+  const nlohmann::json described = nlohmann::json::parse(store.value("spec"));
+  EXPECT_EQ(click_set_text(click_set_from_json(described["clicks"])), click_set_text(spec.clicks));
+  const SweepModel mug = sweep_model_from_json(described["objects"][1]);
+  EXPECT_EQ(mug.load.longest_side, 0.15);
+  ASSERT_EQ(mug.contact_points_O.size(), 1u);
+  const SweepModel shelf = sweep_model_from_json(described["envs"][1]);
+  ASSERT_EQ(shelf.parts.size(), 1u);
+  EXPECT_EQ(shelf.parts[0].scale, 0.5);
+  EXPECT_TRUE(shelf.parts[0].X_WP.isApprox(spec.envs[1].parts[0].X_WP));
+  ASSERT_TRUE(shelf.clicks);
+  EXPECT_EQ(click_set_text(*shelf.clicks), click_set_text(*spec.envs[1].clicks));
+  EXPECT_THROW(sweep_model_from_json(nlohmann::json{{"source", "x"}}), std::invalid_argument);
+  // a merged store keeps the description
+  const fs::path joined = test::temp_dir() / "readback-joined.db";
+  merge_stores(joined, {db});
+  EXPECT_EQ(ResultStore(joined).value("spec"), store.value("spec"));
+}
+
+TEST(Sweep, APreparedModelIsUsedAsItIs) {
+  SweepSpec spec = small_sweep();
+  const fs::path db_loaded = test::temp_dir() / "loaded.db";
+  run_into(spec, db_loaded);
+  // the table handed over prepared: the same rows, and its own instance in use
+  std::shared_ptr<const PlacementModel> table = load_placement_model("gen:table");
+  spec.envs[0].prepared = table;
+  const fs::path db_prepared = test::temp_dir() / "prepared.db";
+  run_into(spec, db_prepared);
+  EXPECT_EQ(rows_without_times(db_prepared, "jobs"), rows_without_times(db_loaded, "jobs"));
+  EXPECT_GE(table.use_count(), 2);  // the spec's copy and ours
+}
+
 TEST(Sweep, AStoreOfAnotherSweepIsAnErrorNamingIt) {
   const fs::path db = test::temp_dir() / "other.db";
   run_into(small_sweep(), db);
