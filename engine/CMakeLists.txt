@@ -6,6 +6,7 @@ add_library(plinth_engine STATIC
   clusters.cpp
   datasets_path.cpp
   file_bytes.cpp
+  heatmap.cpp
   model.cpp
   model_summary.cpp
   physics_referee.cpp
