@@ -7,6 +7,7 @@ add_library(plinth_engine STATIC
   datasets_path.cpp
   file_bytes.cpp
   heatmap.cpp
+  heatmap_image.cpp
   model.cpp
   model_summary.cpp
   physics_referee.cpp

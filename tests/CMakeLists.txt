@@ -8,6 +8,7 @@ add_executable(plinth_tests
   engine/click_sets_test.cpp
   engine/cluster_cache_test.cpp
   engine/heatmap_test.cpp
+  engine/heatmap_image_test.cpp
   engine/clusters_test.cpp
   engine/model_test.cpp
   engine/physics_referee_test.cpp
