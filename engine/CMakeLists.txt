@@ -41,7 +41,8 @@ target_link_libraries(plinth_engine
   PRIVATE assimp::assimp PkgConfig::URDFDOM SQLite::SQLite3 TBB::tbb yaml-cpp ${OpenCV_LIBS}
           plinth_warnings)
 
-add_executable(plinth cli/main.cpp cli/demo.cpp cli/mpi_world.cpp cli/sweep_command.cpp)
+add_executable(plinth cli/main.cpp cli/demo.cpp cli/heatmap_command.cpp cli/mpi_world.cpp
+               cli/sweep_command.cpp)
 target_link_libraries(plinth PRIVATE plinth_engine CLI11::CLI11 TBB::tbb plinth_warnings)
 # MPI only in the command line's world file: sweeps across ranks under mpirun
 if(MPI_CXX_FOUND)

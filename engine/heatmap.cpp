@@ -239,6 +239,7 @@ Heatmap compute_heatmap(std::shared_ptr<const PlacementModel> object,
   // the cells' placements through the batch engine: at each click itself
   PlacementOptions place_options = options.place;
   place_options.click_only = true;
+  place_options.clearance = false;  // (no map shows it, and it is a query's costliest step)
   place_options.all = place_options.all || options.value == HeatmapValue::kPoses;
   if (!surface.empty()) {
     // (bad contact points and the like fail here, once, with the file named)

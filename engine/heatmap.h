@@ -80,7 +80,8 @@ struct HeatmapOptions {
   double resolution = 0.02;     ///< a cell's side, metres
   std::optional<double> level;  ///< a supporting level's height: its view (top_view)
   HeatmapValue value = HeatmapValue::kMargin;
-  /// The search's options (click_only is set for the cells; `all` with kPoses).
+  /// The search's options (for the cells, click_only is set and clearance unset; `all` with
+  /// kPoses).
   PlacementOptions place;
   std::filesystem::path cache_dir;  ///< clusters; empty: none
   /// The store the cells run into (kept, so a rerun resumes); empty: a temporary one.

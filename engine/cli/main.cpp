@@ -18,6 +18,7 @@
 
 #include "datasets/generated/generated_models.h"
 #include "engine/cli/demo.h"
+#include "engine/cli/heatmap_command.h"
 #include "engine/cli/sweep_command.h"
 #include "engine/clusters.h"
 #include "engine/datasets_path.h"
@@ -93,6 +94,115 @@ void add_object_env_options(CLI::App* cmd, plinth::LoadOptions& object_load,
   add_scale_options(cmd, object_load, "object-", objects);
   add_scale_options(cmd, load, "env-", envs);
   add_load_options(cmd, load, false);
+}
+
+// the search's options that plinth place and plinth heatmap share, with the robot's
+struct SearchFlags {
+  plinth::PlacementOptions place;
+  std::array<double, 3> gravity = {0, 0, -1};
+  std::vector<double> contacts;
+  double tip_angle_deg = plinth::PlacementOptions().min_tip_angle * 180 / M_PI;
+  std::string robot_path, base_link = "base_link", tool_link = "tool0";
+  std::vector<double> robot_base, grasp;
+  double preplace_lift = 0.10;
+  std::string reach_map_path;
+
+  // the options as the engine takes them: contacts, gravity, tip angle and the robot
+  plinth::PlacementOptions options(const std::string& cache_dir) const {
+    plinth::PlacementOptions o = place;
+    if (contacts.size() % 3 != 0) {
+      throw std::invalid_argument(
+          "--contact takes points X,Y,Z: " + std::to_string(contacts.size()) + " numbers given");
+    }
+    for (size_t k = 0; k < contacts.size(); k += 3) {
+      o.contact_points_O.emplace_back(contacts[k], contacts[k + 1], contacts[k + 2]);
+    }
+    o.gravity_W = Eigen::Vector3d(gravity[0], gravity[1], gravity[2]);
+    o.min_tip_angle = tip_angle_deg * M_PI / 180;
+    if (!robot_path.empty()) {
+      // the arm, its base, the grasp and the map
+      const plinth::RobotSetup robot{robot_path,    base_link,      tool_link, robot_base, grasp,
+                                     preplace_lift, reach_map_path, "--base",  "--grasp"};
+      o.reach = plinth::reach_options(robot, cache_dir);
+    }
+    return o;
+  }
+};
+
+// the search's options of a command (SearchFlags)
+void add_search_options(CLI::App* cmd, SearchFlags& f, bool with_clearance = true) {
+  plinth::PlacementOptions& o = f.place;
+  cmd->add_option("--contact", f.contacts,
+                  "A point X,Y,Z on the object (its own frame) whose cluster is a contact "
+                  "candidate; repeat for more (default: every cluster above the minimum area)")
+      ->delimiter(',');
+  cmd->add_option("--yaw-steps", o.yaw_steps, "Turns about the contact normal")
+      ->check(CLI::Range(1, 360))
+      ->capture_default_str();
+  cmd->add_option("--gravity", f.gravity, "Direction of gravity X,Y,Z in the environment's frame")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_flag("--full-support", o.full_support,
+                "Demand inclusion for convex-on-convex pairs too: no overhang");
+  if (with_clearance) {
+    cmd->add_flag("--no-clearance{false}", o.clearance,
+                  "Skip the clearance of each placement (its costliest step; null in the JSON)");
+  }
+  cmd->add_option("--click-tolerance", o.click_tolerance,
+                  "Largest distance of the click from the environment's surface, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--friction", o.friction,
+                  "Friction coefficient: supports steeper than atan(friction) hold nothing")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--lift-margin", o.lift_margin,
+                  "The collision test lifts the touching pose this far, metres")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--inclusion-tolerance", o.inclusion_tolerance,
+                  "Fraction of the contained cluster's samples that may land off the other "
+                  "(0: the paper's strict test)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--min-margin", o.min_margin,
+                  "Smallest stability margin of a resting placement, metres")
+      ->capture_default_str();
+  cmd->add_option("--min-tip-angle", f.tip_angle_deg,
+                  "Smallest angle a resting object must be tipped through to fall (margin seen "
+                  "from its CoG), degrees; 0 admits a bottle on its side")
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
+  auto* robot = cmd->add_option(
+      "--robot", f.robot_path,
+      "A URDF file: every placement must be reachable by its arm (held at the placement and "
+      "--preplace-lift above it)");
+  cmd->add_option("--base-link", f.base_link, "The arm's base link in the URDF")
+      ->needs(robot)
+      ->capture_default_str();
+  cmd->add_option("--tool-link", f.tool_link, "The arm's tool link in the URDF")
+      ->needs(robot)
+      ->capture_default_str();
+  cmd->add_option("--base", f.robot_base,
+                  "The arm base's pose in the environment: X,Y,Z[,YAW] (metres, degrees about "
+                  "z)")
+      ->delimiter(',')
+      ->needs(robot);
+  cmd->add_option("--grasp", f.grasp,
+                  "The tool's pose in the object's frame: X,Y,Z,ROLL,PITCH,YAW (metres, degrees; "
+                  "default: from above, over the CoG at the top of the object)")
+      ->delimiter(',')
+      ->needs(robot);
+  cmd->add_option("--preplace-lift", f.preplace_lift,
+                  "The pre-place pose: the placement lifted this far against gravity, metres")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(robot)
+      ->capture_default_str();
+  cmd->add_option("--reach-map", f.reach_map_path,
+                  "Answer the reach test from a reachability map, exact IK confirming only the "
+                  "placements reported: FILE (from plinth reach-map --out) or 'auto' (the "
+                  "robot's default map, kept in the --cache folder)")
+      ->needs(robot);
 }
 
 // plinth reach-map: build (or read, or take from the cache) a map, check it, print it
@@ -251,9 +361,8 @@ int main(int argc, char** argv) {
   // plinth place
   std::string object_path, env_path, place_json, export_path;
   std::array<double, 3> click{};
-  std::vector<double> contacts;
-  std::array<double, 3> gravity = {0, 0, -1};
-  plinth::PlacementOptions place_options;
+  SearchFlags search;
+  plinth::PlacementOptions& place_options = search.place;
   plinth::LoadOptions object_load;
   auto* place = app.add_subcommand(
       "place",
@@ -268,21 +377,6 @@ int main(int argc, char** argv) {
   place->add_option("--export", export_path,
                     "Write the environment with the best placement (every one with --all) to "
                     "this .glb or .ply file");
-  place
-      ->add_option("--contact", contacts,
-                   "A point X,Y,Z on the object (its own frame) whose cluster is a contact "
-                   "candidate; repeat for more (default: every cluster above the minimum area)")
-      ->delimiter(',');
-  place->add_option("--yaw-steps", place_options.yaw_steps, "Turns about the contact normal")
-      ->check(CLI::Range(1, 360))
-      ->capture_default_str();
-  place->add_option("--gravity", gravity, "Direction of gravity X,Y,Z in the environment's frame")
-      ->delimiter(',')
-      ->capture_default_str();
-  place->add_flag("--full-support", place_options.full_support,
-                  "Demand inclusion for convex-on-convex pairs too: no overhang");
-  place->add_flag("--no-clearance{false}", place_options.clearance,
-                  "Skip the clearance of each placement (its costliest step; null in the JSON)");
   bool validate = false;
   place->add_flag("--validate", validate,
                   "Drop each reported placement in Bullet for 2 s and say whether it stays "
@@ -296,77 +390,54 @@ int main(int argc, char** argv) {
                    "Also try the environment clusters within this distance of the click, metres")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  place
-      ->add_option("--click-tolerance", place_options.click_tolerance,
-                   "Largest distance of the click from the environment's surface, metres")
+  add_search_options(place, search);
+  add_object_env_options(place, object_load, load, cache_dir, "object ", "environment ");
+
+  // plinth heatmap
+  std::string heatmap_object, heatmap_env, heatmap_png, heatmap_rejected_png, heatmap_json_path,
+      heatmap_db, heatmap_value = "margin";
+  std::vector<int> heatmap_size;
+  std::optional<double> heatmap_level;
+  int heatmap_threads = 0;
+  SearchFlags heatmap_search;
+  plinth::HeatmapOptions heatmap_options;
+  plinth::LoadOptions heatmap_object_load;
+  auto* heatmap = app.add_subcommand(
+      "heatmap",
+      "Map where an object can go on an environment seen from above (or on one of its "
+      "levels): a grid of clicks through the batch engine, each cell coloured by its best "
+      "placement, and a second map of the test that rejected each cell");
+  heatmap->add_option("--object", heatmap_object, "The object: model file or gen:NAME")->required();
+  heatmap->add_option("--env", heatmap_env, "The environment: model file or gen:NAME")->required();
+  heatmap->add_option("--png", heatmap_png, "Write the value map to this PNG file")->required();
+  heatmap->add_option("--rejected-png", heatmap_rejected_png,
+                      "Write the map of rejecting tests here (default: the --png name with "
+                      "-rejected before .png)");
+  heatmap->add_option("--json", heatmap_json_path, "Write the grid's values as JSON to this file");
+  heatmap->add_option("--resolution", heatmap_options.resolution, "A cell's side, metres")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  place
-      ->add_option("--friction", place_options.friction,
-                   "Friction coefficient: supports steeper than atan(friction) hold nothing")
-      ->check(CLI::NonNegativeNumber)
+  heatmap->add_option("--level", heatmap_level,
+                      "The view of the supporting level nearest this height, metres (a shelf's "
+                      "board: cut under the level above it)");
+  heatmap
+      ->add_option("--value", heatmap_value,
+                   "margin: the best placement's stability margin; yaws: the number of feasible "
+                   "poses (contact and yaw) at the cell")
+      ->check(CLI::IsMember({"margin", "yaws"}))
       ->capture_default_str();
-  place
-      ->add_option("--lift-margin", place_options.lift_margin,
-                   "The collision test lifts the touching pose this far, metres")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  place
-      ->add_option("--inclusion-tolerance", place_options.inclusion_tolerance,
-                   "Fraction of the contained cluster's samples that may land off the other "
-                   "(0: the paper's strict test)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  place
-      ->add_option("--min-margin", place_options.min_margin,
-                   "Smallest stability margin of a resting placement, metres")
-      ->capture_default_str();
-  std::string robot_path, base_link = "base_link", tool_link = "tool0";
-  std::vector<double> robot_base, grasp;
-  double preplace_lift = 0.10;
-  auto* robot_opt = place->add_option(
-      "--robot", robot_path,
-      "A URDF file: every placement must be reachable by its arm (held at the placement and "
-      "--preplace-lift above it)");
-  place->add_option("--base-link", base_link, "The arm's base link in the URDF")
-      ->needs(robot_opt)
-      ->capture_default_str();
-  place->add_option("--tool-link", tool_link, "The arm's tool link in the URDF")
-      ->needs(robot_opt)
-      ->capture_default_str();
-  place
-      ->add_option("--base", robot_base,
-                   "The arm base's pose in the environment: X,Y,Z[,YAW] (metres, degrees about "
-                   "z)")
-      ->delimiter(',')
-      ->needs(robot_opt);
-  place
-      ->add_option("--grasp", grasp,
-                   "The tool's pose in the object's frame: X,Y,Z,ROLL,PITCH,YAW (metres, degrees; "
-                   "default: from above, over the CoG at the top of the object)")
-      ->delimiter(',')
-      ->needs(robot_opt);
-  place
-      ->add_option("--preplace-lift", preplace_lift,
-                   "The pre-place pose: the placement lifted this far against gravity, metres")
-      ->check(CLI::NonNegativeNumber)
-      ->needs(robot_opt)
-      ->capture_default_str();
-  std::string reach_map_path;
-  place
-      ->add_option("--reach-map", reach_map_path,
-                   "Answer the reach test from a reachability map, exact IK confirming only the "
-                   "placements reported: FILE (from plinth reach-map --out) or 'auto' (the "
-                   "robot's default map, kept in the --cache folder)")
-      ->needs(robot_opt);
-  double tip_angle_deg = place_options.min_tip_angle * 180 / M_PI;
-  place
-      ->add_option("--min-tip-angle", tip_angle_deg,
-                   "Smallest angle a resting object must be tipped through to fall (margin seen "
-                   "from its CoG), degrees; 0 admits a bottle on its side")
-      ->check(CLI::Range(0.0, 90.0))
-      ->capture_default_str();
-  add_object_env_options(place, object_load, load, cache_dir, "object ", "environment ");
+  heatmap
+      ->add_option("--size", heatmap_size,
+                   "Picture size: WIDTH [HEIGHT] in pixels (default 800, the height from the "
+                   "map's aspect)")
+      ->expected(1, 2);
+  heatmap->add_option("--db", heatmap_db,
+                      "Keep the cells in this result store, so a rerun resumes (default: a "
+                      "temporary one)");
+  heatmap->add_option("--threads", heatmap_threads, "Worker threads (default: every core)")
+      ->check(CLI::PositiveNumber);
+  add_search_options(heatmap, heatmap_search, false);
+  add_object_env_options(heatmap, heatmap_object_load, load, cache_dir, "object ", "environment ");
 
   // plinth validate
   std::vector<std::string> validate_objects, validate_envs;
@@ -599,21 +670,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (place->parsed()) {
-      if (contacts.size() % 3 != 0) {
-        throw std::invalid_argument(
-            "--contact takes points X,Y,Z: " + std::to_string(contacts.size()) + " numbers given");
-      }
-      for (size_t k = 0; k < contacts.size(); k += 3) {
-        place_options.contact_points_O.emplace_back(contacts[k], contacts[k + 1], contacts[k + 2]);
-      }
-      place_options.gravity_W = Eigen::Vector3d(gravity[0], gravity[1], gravity[2]);
-      place_options.min_tip_angle = tip_angle_deg * M_PI / 180;
-      if (!robot_path.empty()) {
-        // the arm, its base, the grasp and the map
-        const plinth::RobotSetup robot{robot_path,    base_link,      tool_link, robot_base, grasp,
-                                       preplace_lift, reach_map_path, "--base",  "--grasp"};
-        place_options.reach = plinth::reach_options(robot, cache_dir);
-      }
+      place_options = search.options(cache_dir);
       if (!export_path.empty()) {
         plinth::check_export_format(export_path);
       }
@@ -678,6 +735,31 @@ int main(int argc, char** argv) {
       }
       std::cout << plinth::placement_text(*object, *env, result) << verdicts;
       return 0;
+    }
+    if (heatmap->parsed()) {
+      plinth::HeatmapCommand command;
+      command.object = heatmap_object;
+      command.env = heatmap_env;
+      command.object_load = load;
+      command.object_load.scale = heatmap_object_load.scale;
+      command.object_load.longest_side = heatmap_object_load.longest_side;
+      command.env_load = load;
+      command.options = heatmap_options;
+      command.options.place = heatmap_search.options(cache_dir);
+      command.options.level = heatmap_level;
+      command.options.value =
+          heatmap_value == "yaws" ? plinth::HeatmapValue::kPoses : plinth::HeatmapValue::kMargin;
+      command.options.cache_dir = cache_dir;
+      command.options.db = heatmap_db;
+      if (!heatmap_size.empty()) {
+        command.image.width = heatmap_size[0];
+        command.image.height = heatmap_size.size() > 1 ? heatmap_size[1] : 0;
+      }
+      command.png = heatmap_png;
+      command.rejected_png = heatmap_rejected_png;
+      command.json = heatmap_json_path;
+      command.threads = heatmap_threads;
+      return plinth::run_heatmap_command(command);
     }
     if (validate_cmd->parsed()) {
       validation.place.gravity_W =

@@ -21,13 +21,12 @@
 #include "engine/result_store.h"
 
 namespace plinth {
-namespace {
 
-// the progress callback: a live line on a terminal, a line every 10 s otherwise
-std::function<void(const SweepProgress&)> progress_printer(const std::string& label) {
+std::function<void(const SweepProgress&)> progress_printer(const std::string& label,
+                                                           const std::string& unit) {
   const bool tty = isatty(fileno(stderr)) != 0;
   auto last_line = std::make_shared<double>(-1e9);
-  return [tty, last_line, label](const SweepProgress& p) {
+  return [tty, last_line, label, unit](const SweepProgress& p) {
     const bool end = p.done == p.total;
     if (!tty && !end && p.elapsed_s - *last_line < 10) {
       return;
@@ -35,12 +34,14 @@ std::function<void(const SweepProgress&)> progress_printer(const std::string& la
     *last_line = p.elapsed_s;
     const double rate = double(p.done - p.skipped) / std::max(p.elapsed_s, 1e-9);
     const double eta = rate > 0 ? double(p.total - p.done) / rate : 0;
-    std::fprintf(stderr, "%s%s%lld/%lld jobs, %.1f jobs/s, ETA %.0f s%s", tty ? "\r" : "",
+    std::fprintf(stderr, "%s%s%lld/%lld %s, %.1f %s/s, ETA %.0f s%s", tty ? "\r" : "",
                  label.c_str(), static_cast<long long>(p.done), static_cast<long long>(p.total),
-                 rate, eta, tty && !end ? "   " : "\n");
+                 unit.c_str(), rate, unit.c_str(), eta, tty && !end ? "   " : "\n");
     std::fflush(stderr);
   };
 }
+
+namespace {
 
 // the summary lines of a sweep (of a shard, of every rank)
 void print_summary(const SweepSpec& spec, const SweepSummary& s, const std::string& db,

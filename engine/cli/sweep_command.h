@@ -2,6 +2,7 @@
 // plinth sweep's run: one process, or one rank of several when mpirun started it.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "engine/sweep.h"
@@ -11,6 +12,11 @@ namespace plinth {
 /// The store a rank of an MPI sweep writes (beside `db`, kept for a resume): DB.rank-K-of-N,
 /// K 1-based.
 std::string rank_store_path(const std::string& db, int rank, int ranks);
+
+/// A run_sweep progress callback that reports on standard error: a live line on a terminal, a
+/// line every 10 s otherwise, with `label` before it and the jobs counted as `unit`.
+std::function<void(const SweepProgress&)> progress_printer(const std::string& label,
+                                                           const std::string& unit = "jobs");
 
 /// Files a complete sweep's jobs table is exported to ("": none).
 struct SweepExports {

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -687,6 +688,72 @@ TEST(Cli, DemoRunsWithoutTheSharedDatasets) {
   }
   EXPECT_EQ(WEXITSTATUS(pclose(pipe)), 0);
   EXPECT_THAT(out, HasSubstr("no shared datasets folder"));
+}
+
+TEST(Cli, HeatmapWritesBothMapsAtTheRequestedSizeAndItsGrid) {
+  const std::string dir = test::temp_dir().string();
+  const CliRun r = plinth(
+      "heatmap --object gen:cube:side=0.06 --env gen:plate_with_hole:size=0.5,hole=0.12 "
+      "--full-support --resolution 0.02 --size 640 480 --png " +
+      dir + "/plate.png --json " + dir + "/plate.json --threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("25 x 25 cells of 0.02 m"));
+  // both pictures decode at the size asked for (the verdicts' beside the values')
+  for (const char* name : {"/plate.png", "/plate-rejected.png"}) {
+    const cv::Mat image = cv::imread(dir + name, cv::IMREAD_COLOR);
+    ASSERT_FALSE(image.empty()) << name;
+    EXPECT_EQ(image.cols, 640);
+    EXPECT_EQ(image.rows, 480);
+  }
+  // the grid: rows from the origin, the counts its cells' and the summary's
+  std::ifstream in(dir + "/plate.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["width"], 25);
+  EXPECT_EQ(j["resolution"], 0.02);
+  std::map<std::string, int64_t> tally;
+  for (const auto& row : j["rejected_by"]) {
+    for (const auto& cell : row) {
+      ++tally[cell.get<std::string>()];
+    }
+  }
+  for (const auto& [name, n] : j["counts"].items()) {
+    EXPECT_EQ(tally[name], n.get<int64_t>()) << name;
+    EXPECT_THAT(r.out, HasSubstr(name + " " + std::to_string(n.get<int64_t>())));
+  }
+  EXPECT_GT(tally["inclusion"], 0);
+  // the other value: feasible poses
+  const CliRun yaws = plinth(
+      "heatmap --object gen:cube --env gen:table --resolution 0.2 --value "
+      "yaws --png " +
+      dir + "/yaws.png --rejected-png " + dir + "/why.png --json " + dir + "/yaws.json");
+  ASSERT_EQ(yaws.code, 0) << yaws.err;
+  std::ifstream yin(dir + "/yaws.json");
+  const nlohmann::json y = nlohmann::json::parse(yin);
+  EXPECT_EQ(y["value"], "yaws");
+  EXPECT_EQ(y["values"][0][0], 24);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/why.png"));
+}
+
+TEST(Cli, HeatmapBadInputExitsTwoAndWritesNothing) {
+  const std::string dir = test::temp_dir().string();
+  const std::string png = dir + "/bad.png";
+  const std::string base = "heatmap --object gen:cube --png " + png;
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c : {
+           Case{"--env " + dir + "/missing.off", "missing.off"},
+           Case{"--env gen:table --size 100", "at least 160 pixels"},
+           Case{"--env gen:shelf --level 5", "levels are at"},
+           Case{"--env gen:table --value best", "--value"},
+           Case{"--env gen:table --resolution 0.00001", "cells; at most"},
+           Case{"--env gen:table --contact 9,9,9", "gen:cube"},
+       }) {
+    const CliRun r = plinth(base + " " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+    EXPECT_FALSE(std::filesystem::exists(png)) << c.args;
+  }
 }
 
 }  // namespace
