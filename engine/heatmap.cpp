@@ -51,8 +51,9 @@ struct TemporaryStore {
   TemporaryStore& operator=(const TemporaryStore&) = delete;
 };
 
-// the verdict of a cell's job: none when it holds a placement, else the last test reached
-CellVerdict verdict_of(const JobRow& row) {
+}  // namespace
+
+CellVerdict job_verdict(const JobRow& row) {
   if (row.has_best) {
     return CellVerdict::kNone;
   }
@@ -73,8 +74,6 @@ CellVerdict verdict_of(const JobRow& row) {
   }
   return CellVerdict::kInclusion;
 }
-
-}  // namespace
 
 const char* heatmap_value_name(HeatmapValue v) {
   return v == HeatmapValue::kMargin ? "margin" : "yaws";
@@ -275,7 +274,7 @@ Heatmap compute_heatmap(std::shared_ptr<const PlacementModel> object,
         throw std::runtime_error("heatmap cell at " + std::to_string(row.p_WClick.x()) + ", " +
                                  std::to_string(row.p_WClick.y()) + ": " + row.error);
       }
-      map.verdict[k] = verdict_of(row);
+      map.verdict[k] = job_verdict(row);
       if (row.has_best) {
         map.value[k] =
             options.value == HeatmapValue::kMargin ? row.best.margin : double(row.placements);

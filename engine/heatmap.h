@@ -75,6 +75,10 @@ inline constexpr int kCellVerdicts = 6;
 /// "none", "inclusion", "stability", "reach", "collision" or "no_surface".
 const char* cell_verdict_name(CellVerdict v);
 
+/// The verdict of a sweep's job: kNone when it found a placement, else the last test that any
+/// of its candidates reached (as a heatmap cell's).
+CellVerdict job_verdict(const JobRow& row);
+
 /// How to make a heatmap.
 struct HeatmapOptions {
   double resolution = 0.02;     ///< a cell's side, metres

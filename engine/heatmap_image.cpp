@@ -95,16 +95,35 @@ void draw_item(Image& image, const HeatmapLayout& layout, int slot, const cv::Sc
   cv::putText(mat, text, {x + 18, y + 11}, cv::FONT_HERSHEY_SIMPLEX, kFont, kInk, 1, cv::LINE_AA);
 }
 
+// the legend of verdicts: each present with its count, and the scale
+void draw_verdict_legend(Image& image, const HeatmapLayout& layout,
+                         const std::array<int64_t, kCellVerdicts>& counts) {
+  clear_legend(image, layout);
+  int slot = 0;
+  for (int v = 0; v < kCellVerdicts; ++v) {
+    const int64_t n = counts[size_t(v)];
+    if (n == 0) {
+      continue;
+    }
+    const std::array<uint8_t, 3> c = verdict_colour(CellVerdict(v));
+    std::string name = cell_verdict_name(CellVerdict(v));
+    std::replace(name.begin(), name.end(), '_', ' ');
+    draw_item(image, layout, slot++, cv::Scalar(c[0], c[1], c[2]),
+              CellVerdict(v) == CellVerdict::kNoSurface, name + " " + std::to_string(n));
+  }
+  draw_scale_bar(image, layout);
+}
+
 }  // namespace
 
-HeatmapLayout heatmap_layout(const Heatmap& map, const HeatmapImageOptions& options) {
+HeatmapLayout heatmap_layout(const TopView& view, const HeatmapImageOptions& options) {
   if (options.width < 160) {
     throw std::invalid_argument("a heatmap picture must be at least 160 pixels wide");
   }
   HeatmapLayout layout;
   layout.width = options.width;
   const int legend = kRowHeight * legend_rows(kCellVerdicts, options.width) + kScaleRow;
-  const Eigen::Vector2d extent = map.view.hi - map.view.lo;
+  const Eigen::Vector2d extent = view.hi - view.lo;
   // the map fitted into the picture above the legend, square pixels, centred
   if (options.height == 0) {
     layout.pixels_per_metre = options.width / extent.x();
@@ -133,7 +152,7 @@ Eigen::Vector2i cell_pixel(const Heatmap& map, const HeatmapLayout& layout, int 
           layout.map_y + layout.map_height - 1 - int(std::floor((i + 0.5) * s))};
 }
 
-Image render_top_view(const PlacementModel& env, const Heatmap& map, const HeatmapLayout& layout) {
+Image render_top_view(const PlacementModel& env, const TopView& view, const HeatmapLayout& layout) {
   Image image;
   image.width = layout.width;
   image.height = layout.height;
@@ -142,20 +161,19 @@ Image render_top_view(const PlacementModel& env, const Heatmap& map, const Heatm
   const size_t n = size_t(layout.map_width) * size_t(layout.map_height);
   std::vector<double> height(n, std::nan("")), shade(n, 0);
   std::vector<uint8_t> below(n, 0);
-  const Eigen::Vector3d light =
-      (0.8 * map.view.up_W - 0.3 * map.view.e1_W + 0.5 * map.view.e2_W).normalized();
+  const Eigen::Vector3d light = (0.8 * view.up_W - 0.3 * view.e1_W + 0.5 * view.e2_W).normalized();
   tbb::parallel_for(0, layout.map_height, [&](int y) {
     for (int x = 0; x < layout.map_width; ++x) {
-      const double u = map.view.lo.x() + (x + 0.5) / layout.pixels_per_metre;
-      const double v = map.view.hi.y() - (y + 0.5) / layout.pixels_per_metre;
-      const ViewHit hit = view_hit(env, map.view, u, v);
+      const double u = view.lo.x() + (x + 0.5) / layout.pixels_per_metre;
+      const double v = view.hi.y() - (y + 0.5) / layout.pixels_per_metre;
+      const ViewHit hit = view_hit(env, view, u, v);
       if (hit.face < 0) {
         continue;
       }
       const size_t k = size_t(y) * size_t(layout.map_width) + size_t(x);
-      height[k] = hit.p_W.dot(map.view.up_W);
+      height[k] = hit.p_W.dot(view.up_W);
       shade[k] = 0.45 + 0.55 * std::max(0.0, hit.n_W.dot(light));
-      below[k] = height[k] < map.view.floor ? 1 : 0;
+      below[k] = height[k] < view.floor ? 1 : 0;
     }
   });
   // the heights seen, for the tint
@@ -276,21 +294,35 @@ Image verdict_image(const Heatmap& map, const HeatmapLayout& layout, const Image
       blend_cell(image, map, layout, k, verdict_colour(map.verdict[k]), kBlend);
     }
   }
-  // the legend: each verdict present and its cells, the scale
-  clear_legend(image, layout);
-  int slot = 0;
-  for (int v = 0; v < kCellVerdicts; ++v) {
-    const int64_t n = map.counts[size_t(v)];
-    if (n == 0) {
-      continue;
-    }
-    const std::array<uint8_t, 3> c = verdict_colour(CellVerdict(v));
-    std::string name = cell_verdict_name(CellVerdict(v));
-    std::replace(name.begin(), name.end(), '_', ' ');
-    draw_item(image, layout, slot++, cv::Scalar(c[0], c[1], c[2]),
-              CellVerdict(v) == CellVerdict::kNoSurface, name + " " + std::to_string(n));
+  draw_verdict_legend(image, layout, map.counts);
+  return image;
+}
+
+Image point_verdict_image(const TopView& view, const HeatmapLayout& layout, const Image& base,
+                          const std::vector<Eigen::Vector3d>& p_W,
+                          const std::vector<CellVerdict>& verdicts, double mark) {
+  Image image = base;
+  cv::Mat mat = as_mat(image);
+  // lowest first, each a square in its verdict's colour
+  std::vector<size_t> order(p_W.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    order[k] = k;
   }
-  draw_scale_bar(image, layout);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return p_W[a].dot(view.up_W) < p_W[b].dot(view.up_W);
+  });
+  const int half = std::max(2, int(std::lround(0.5 * mark * layout.pixels_per_metre)));
+  std::array<int64_t, kCellVerdicts> counts{};
+  for (const size_t k : order) {
+    ++counts[size_t(verdicts[k])];
+    const double u = p_W[k].dot(view.e1_W), v = p_W[k].dot(view.e2_W);
+    const int x = layout.map_x + int(std::floor((u - view.lo.x()) * layout.pixels_per_metre));
+    const int y = layout.map_y + int(std::floor((view.hi.y() - v) * layout.pixels_per_metre));
+    const std::array<uint8_t, 3> c = verdict_colour(verdicts[k]);
+    cv::rectangle(mat, cv::Point(x - half, y - half), cv::Point(x + half - 1, y + half - 1),
+                  cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
+  }
+  draw_verdict_legend(image, layout, counts);
   return image;
 }
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "engine/heatmap.h"
 #include "engine/render.h"
@@ -28,17 +29,26 @@ struct HeatmapLayout {
   int legend_y = 0;
 };
 
-/// The layout of `map`'s pictures at `options`' size; std::invalid_argument when the size is
-/// too small for a map and its legend (under 160 pixels wide or under the legend's height).
-HeatmapLayout heatmap_layout(const Heatmap& map, const HeatmapImageOptions& options);
+/// The layout of pictures of `view`'s extent at `options`' size; std::invalid_argument when the
+/// size is too small for a map and its legend (under 160 pixels wide or under the legend's
+/// height).
+HeatmapLayout heatmap_layout(const TopView& view, const HeatmapImageOptions& options);
 
 /// The pixel (column, row) at the centre of cell (i, j) of `map` in its pictures.
 Eigen::Vector2i cell_pixel(const Heatmap& map, const HeatmapLayout& layout, int i, int j);
 
-/// The environment as `map`'s view sees it, over the map's part of the picture: each surface
-/// shaded by its slope to a light from above and by its height, outlines where the height
-/// jumps, what lies under a level's view dimmed, white where there is nothing.
-Image render_top_view(const PlacementModel& env, const Heatmap& map, const HeatmapLayout& layout);
+/// The environment as `view` sees it, over the map's part of the picture: each surface shaded
+/// by its slope to a light from above and by its height, outlines where the height jumps, what
+/// lies under a level's view dimmed, white where there is nothing.
+Image render_top_view(const PlacementModel& env, const TopView& view, const HeatmapLayout& layout);
+
+/// Points of `view` (a sweep's clicks, p_W: #P points in W) marked over `base` (a
+/// render_top_view picture) in their verdicts' colours, as squares of side `mark` metres (at
+/// least 5 pixels), the lowest first so that the surfaces seen from above come out on top; a
+/// legend of the verdicts with their counts and a scale bar.
+Image point_verdict_image(const TopView& view, const HeatmapLayout& layout, const Image& base,
+                          const std::vector<Eigen::Vector3d>& p_W,
+                          const std::vector<CellVerdict>& verdicts, double mark);
 
 /// The colour a verdict's cells take (B, G, R; a cell is that colour blended 70% over the
 /// view), and its legend swatch's. No surface: white (its cells are left clear).

@@ -41,8 +41,8 @@ int run_heatmap_command(const HeatmapCommand& command) {
   // the cells, then the pictures and the JSON
   const Heatmap map =
       compute_heatmap(object, env, command.options, progress_printer("heatmap: ", "cells"));
-  const HeatmapLayout layout = heatmap_layout(map, command.image);
-  const Image view = render_top_view(*env, map, layout);
+  const HeatmapLayout layout = heatmap_layout(map.view, command.image);
+  const Image view = render_top_view(*env, map.view, layout);
   write_png(command.png, value_image(map, layout, view));
   write_png(rejected, verdict_image(map, layout, view));
   if (!command.json.empty()) {

@@ -58,16 +58,16 @@ bool legend_has(const Image& image, const HeatmapLayout& layout, const std::arra
 
 TEST(HeatmapImage, PicturesHaveTheRequestedSize) {
   const PlateMap plate;
-  const HeatmapLayout square = heatmap_layout(plate.map, {600, 0});
+  const HeatmapLayout square = heatmap_layout(plate.map.view, {600, 0});
   EXPECT_EQ(square.width, 600);
   EXPECT_EQ(square.map_width, 600);
   EXPECT_EQ(square.map_height, 600);  // the plate is square
   EXPECT_GT(square.height, 600);      // and the legend below it
-  const HeatmapLayout wide = heatmap_layout(plate.map, {900, 500});
+  const HeatmapLayout wide = heatmap_layout(plate.map.view, {900, 500});
   EXPECT_EQ(wide.width, 900);
   EXPECT_EQ(wide.height, 500);
   EXPECT_LE(wide.map_height, wide.legend_y);
-  const Image view = render_top_view(*plate.env, plate.map, wide);
+  const Image view = render_top_view(*plate.env, plate.map.view, wide);
   const Image value = value_image(plate.map, wide, view);
   const Image verdicts = verdict_image(plate.map, wide, view);
   // written and decoded: the size asked for
@@ -79,14 +79,14 @@ TEST(HeatmapImage, PicturesHaveTheRequestedSize) {
     EXPECT_EQ(back.cols, 900);
     EXPECT_EQ(back.rows, 500);
   }
-  EXPECT_THROW(heatmap_layout(plate.map, {100, 0}), std::invalid_argument);
-  EXPECT_THROW(heatmap_layout(plate.map, {800, 40}), std::invalid_argument);
+  EXPECT_THROW(heatmap_layout(plate.map.view, {100, 0}), std::invalid_argument);
+  EXPECT_THROW(heatmap_layout(plate.map.view, {800, 40}), std::invalid_argument);
 }
 
 TEST(HeatmapImage, EachCellShowsItsVerdictAndTheLegendTheVerdictsCounted) {
   const PlateMap plate;
-  const HeatmapLayout layout = heatmap_layout(plate.map, {500, 0});
-  const Image view = render_top_view(*plate.env, plate.map, layout);
+  const HeatmapLayout layout = heatmap_layout(plate.map.view, {500, 0});
+  const Image view = render_top_view(*plate.env, plate.map.view, layout);
   const Image image = verdict_image(plate.map, layout, view);
   for (int i = 0; i < plate.map.height; ++i) {
     for (int j = 0; j < plate.map.width; ++j) {
@@ -113,8 +113,8 @@ TEST(HeatmapImage, EachCellShowsItsVerdictAndTheLegendTheVerdictsCounted) {
 
 TEST(HeatmapImage, TheValueMapColoursPlacedCellsAndGreysTheOthers) {
   const PlateMap plate;
-  const HeatmapLayout layout = heatmap_layout(plate.map, {500, 0});
-  const Image view = render_top_view(*plate.env, plate.map, layout);
+  const HeatmapLayout layout = heatmap_layout(plate.map.view, {500, 0});
+  const Image view = render_top_view(*plate.env, plate.map.view, layout);
   const Image image = value_image(plate.map, layout, view);
   for (size_t k = 0; k < plate.map.verdict.size(); ++k) {
     const int i = int(k / size_t(plate.map.width)), j = int(k % size_t(plate.map.width));
@@ -134,6 +134,35 @@ TEST(HeatmapImage, TheValueMapColoursPlacedCellsAndGreysTheOthers) {
   EXPECT_EQ(pixel(view, centre)[0], 255);
   const Eigen::Vector2i on_plate = cell_pixel(plate.map, layout, 2, 2);
   EXPECT_LT(pixel(view, on_plate)[0], 255);
+}
+
+TEST(HeatmapImage, PointsAreMarkedInTheirVerdictsColoursTheHighestOnTop) {
+  const auto shelf = load_placement_model("gen:shelf");
+  const TopView view = top_view(*shelf, {0, 0, -1});
+  const HeatmapLayout layout = heatmap_layout(view, {400, 0});
+  const Image base = render_top_view(*shelf, view, layout);
+  // two clicks one above the other (the higher one wins), one beside them
+  const std::vector<Eigen::Vector3d> p_W = {{0.1, 0.15, 1.2}, {0.1, 0.15, 0.3}, {-0.2, 0.1, 0.6}};
+  const std::vector<CellVerdict> verdicts = {CellVerdict::kNone, CellVerdict::kStability,
+                                             CellVerdict::kCollision};
+  const Image image = point_verdict_image(view, layout, base, p_W, verdicts, 0.04);
+  const auto at = [&](const Eigen::Vector3d& p) {
+    const int x = layout.map_x + int((p.x() - view.lo.x()) * layout.pixels_per_metre);
+    const int y = layout.map_y + int((view.hi.y() - p.y()) * layout.pixels_per_metre);
+    return std::vector<uint8_t>(pixel(image, {x, y}), pixel(image, {x, y}) + 3);
+  };
+  const auto colour = [](CellVerdict v) {
+    const std::array<uint8_t, 3> c = verdict_colour(v);
+    return std::vector<uint8_t>(c.begin(), c.end());
+  };
+  EXPECT_EQ(at(p_W[0]), colour(CellVerdict::kNone));
+  EXPECT_EQ(at(p_W[2]), colour(CellVerdict::kCollision));
+  // the legend lists all three
+  for (const CellVerdict v : verdicts) {
+    const std::array<uint8_t, 3> c = verdict_colour(v);
+    EXPECT_TRUE(legend_has(image, layout, c)) << cell_verdict_name(v);
+  }
+  EXPECT_FALSE(legend_has(image, layout, verdict_colour(CellVerdict::kInclusion)));
 }
 
 }  // namespace
