@@ -24,6 +24,7 @@ add_library(plinth_engine STATIC
   reach_map_file.cpp
   result_store.cpp
   render.cpp
+  report.cpp
   robot.cpp
   robot_setup.cpp
   repair.cpp

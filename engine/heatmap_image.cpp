@@ -302,8 +302,8 @@ Image point_verdict_image(const TopView& view, const HeatmapLayout& layout, cons
                           const std::vector<Eigen::Vector3d>& p_W,
                           const std::vector<CellVerdict>& verdicts, double mark) {
   Image image = base;
-  cv::Mat mat = as_mat(image);
-  // lowest first, each a square in its verdict's colour
+  // lowest first, each a square in its verdict's colour blended over the view (a higher one
+  // replaces a lower one where they overlap)
   std::vector<size_t> order(p_W.size());
   for (size_t k = 0; k < order.size(); ++k) {
     order[k] = k;
@@ -319,8 +319,16 @@ Image point_verdict_image(const TopView& view, const HeatmapLayout& layout, cons
     const int x = layout.map_x + int(std::floor((u - view.lo.x()) * layout.pixels_per_metre));
     const int y = layout.map_y + int(std::floor((view.hi.y() - v) * layout.pixels_per_metre));
     const std::array<uint8_t, 3> c = verdict_colour(verdicts[k]);
-    cv::rectangle(mat, cv::Point(x - half, y - half), cv::Point(x + half - 1, y + half - 1),
-                  cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
+    for (int py = std::max(y - half, 0); py < std::min(y + half, layout.legend_y); ++py) {
+      for (int px = std::max(x - half, 0); px < std::min(x + half, image.width); ++px) {
+        uint8_t* p = &image.bgr[(size_t(py) * size_t(image.width) + size_t(px)) * 3];
+        for (int ch = 0; ch < 3; ++ch) {
+          p[ch] = uint8_t(
+              std::lround((1 - kBlend) * base.bgr[size_t(p - image.bgr.data()) + size_t(ch)] +
+                          kBlend * c[size_t(ch)]));
+        }
+      }
+    }
   }
   draw_verdict_legend(image, layout, counts);
   return image;

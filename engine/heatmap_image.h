@@ -43,8 +43,8 @@ Eigen::Vector2i cell_pixel(const Heatmap& map, const HeatmapLayout& layout, int 
 Image render_top_view(const PlacementModel& env, const TopView& view, const HeatmapLayout& layout);
 
 /// Points of `view` (a sweep's clicks, p_W: #P points in W) marked over `base` (a
-/// render_top_view picture) in their verdicts' colours, as squares of side `mark` metres (at
-/// least 5 pixels), the lowest first so that the surfaces seen from above come out on top; a
+/// render_top_view picture) in their verdicts' colours blended 70% over it, as squares of
+/// side `mark` metres (at least 4 pixels), the lowest first so that the surfaces seen from above come out on top; a
 /// legend of the verdicts with their counts and a scale bar.
 Image point_verdict_image(const TopView& view, const HeatmapLayout& layout, const Image& base,
                           const std::vector<Eigen::Vector3d>& p_W,

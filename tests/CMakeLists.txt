@@ -24,6 +24,7 @@ add_executable(plinth_tests
   engine/render_test.cpp
   engine/robot_test.cpp
   engine/repair_test.cpp
+  engine/report_test.cpp
   engine/scene_export_test.cpp
   engine/shared_datasets_test.cpp
   engine/sweep_spec_file_test.cpp

@@ -33,6 +33,7 @@
 #include "engine/reach_map_check.h"
 #include "engine/reach_map_file.h"
 #include "engine/render.h"
+#include "engine/report.h"
 #include "engine/result_store.h"
 #include "engine/robot.h"
 #include "engine/robot_setup.h"
@@ -625,6 +626,34 @@ int main(int argc, char** argv) {
   // plinth models
   auto* models = app.add_subcommand("models", "List the generated models and their parameters");
 
+  // plinth report
+  std::string report_db, report_out;
+  plinth::ReportOptions report_options;
+  auto* report_cmd = app.add_subcommand(
+      "report",
+      "Write a sweep's report: one HTML page with its pictures beside it (the models and their "
+      "clustering beside the paper's Table I, where each object went on each environment, "
+      "the clusters, the rejections, the stage timings, what failed)");
+  report_cmd->add_option("DB", report_db, "The sweep's result store")->required();
+  report_cmd->add_option("--out", report_out, "The report's folder (made if missing)")
+      ->required();
+  report_cmd
+      ->add_option("--max-heatmaps", report_options.max_heatmaps,
+                   "Picture at most this many (object, environment) pairs; the rest are a table")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  report_cmd
+      ->add_option("--max-renders", report_options.max_renders,
+                   "Picture at most this many models with their clusters (environments first)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  report_cmd->add_option("--width", report_options.image_width, "Pictures' width in pixels")
+      ->check(CLI::Range(200, 4000))
+      ->capture_default_str();
+  report_cmd->add_option("--cache", cache_dir,
+                         "Folder caching clustered models (default $PLINTH_CACHE; none when "
+                         "unset)");
+
   // plinth demo
   auto* demo = app.add_subcommand("demo", "Load, repair and summarise generated and real models");
 
@@ -734,6 +763,18 @@ int main(int argc, char** argv) {
         plinth::export_scene(export_path, env->model().mesh, object->model().mesh, poses);
       }
       std::cout << plinth::placement_text(*object, *env, result) << verdicts;
+      return 0;
+    }
+    if (report_cmd->parsed()) {
+      report_options.cache_dir = cache_dir;
+      const plinth::ReportSummary r = plinth::write_report(report_db, report_out, report_options);
+      std::printf("report       %s\n", r.index.c_str());
+      std::printf("jobs         %lld of %lld in the store\n", static_cast<long long>(r.rows),
+                  static_cast<long long>(r.jobs));
+      std::printf("pictures     %d heatmaps, %d cluster renders\n", r.heatmaps, r.renders);
+      for (const std::string& note : r.notes) {
+        std::printf("note         %s\n", note.c_str());
+      }
       return 0;
     }
     if (heatmap->parsed()) {

@@ -149,14 +149,10 @@ TEST(HeatmapImage, PointsAreMarkedInTheirVerdictsColoursTheHighestOnTop) {
   const auto at = [&](const Eigen::Vector3d& p) {
     const int x = layout.map_x + int((p.x() - view.lo.x()) * layout.pixels_per_metre);
     const int y = layout.map_y + int((view.hi.y() - p.y()) * layout.pixels_per_metre);
-    return std::vector<uint8_t>(pixel(image, {x, y}), pixel(image, {x, y}) + 3);
+    return nearest_verdict(pixel(image, {x, y}));
   };
-  const auto colour = [](CellVerdict v) {
-    const std::array<uint8_t, 3> c = verdict_colour(v);
-    return std::vector<uint8_t>(c.begin(), c.end());
-  };
-  EXPECT_EQ(at(p_W[0]), colour(CellVerdict::kNone));
-  EXPECT_EQ(at(p_W[2]), colour(CellVerdict::kCollision));
+  EXPECT_EQ(at(p_W[0]), CellVerdict::kNone);
+  EXPECT_EQ(at(p_W[2]), CellVerdict::kCollision);
   // the legend lists all three
   for (const CellVerdict v : verdicts) {
     const std::array<uint8_t, 3> c = verdict_colour(v);
