@@ -48,6 +48,8 @@ Eigen::Vector3d cluster_colour(int32_t id) {
   return rgb.array() + (v - c);
 }
 
+constexpr int32_t kLightGrey = -2;  // the face colour id of an environment around a placement
+
 }  // namespace
 
 Image render_clusters(const Mesh& mesh, const std::vector<int32_t>& face_cluster,
@@ -69,9 +71,11 @@ Image render_clusters(const Mesh& mesh, const std::vector<int32_t>& face_cluster
   right.normalize();
   const Eigen::Vector3d up = right.cross(d);
 
-  // fit the model's projection, 5% margin, square pixels
-  const Eigen::Vector3d lo = mesh.V.colwise().minCoeff().transpose();
-  const Eigen::Vector3d hi = mesh.V.colwise().maxCoeff().transpose();
+  // fit the model's projection (or the focus box's), 5% margin, square pixels
+  const Eigen::Vector3d lo =
+      options.focus_W ? options.focus_W->min() : mesh.V.colwise().minCoeff().transpose();
+  const Eigen::Vector3d hi =
+      options.focus_W ? options.focus_W->max() : mesh.V.colwise().maxCoeff().transpose();
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
   const double radius = std::max(0.5 * (hi - lo).norm(), 1e-9);
   double x_ext = 0, y_ext = 0;
@@ -96,7 +100,9 @@ Image render_clusters(const Mesh& mesh, const std::vector<int32_t>& face_cluster
       }
       // two-sided Lambert from the view direction, with some ambient light
       const double light = 0.35 + 0.65 * std::abs(hit.n.dot(d));
-      const Eigen::Vector3d rgb = light * cluster_colour(face_cluster[size_t(hit.face)]);
+      const int32_t id = face_cluster[size_t(hit.face)];
+      const Eigen::Vector3d rgb =
+          light * (id == kLightGrey ? Eigen::Vector3d(0.85, 0.85, 0.85) : cluster_colour(id));
       uint8_t* px = &image.bgr[(size_t(row) * size_t(options.width) + size_t(col)) * 3];
       for (int k = 0; k < 3; ++k) {
         px[2 - k] = uint8_t(std::lround(std::clamp(rgb[k], 0.0, 1.0) * 255));
@@ -104,6 +110,38 @@ Image render_clusters(const Mesh& mesh, const std::vector<int32_t>& face_cluster
     }
   });
   return image;
+}
+
+Image render_placement(const Mesh& env, const Mesh& object,
+                       const std::vector<Eigen::Isometry3d>& X_WO, const RenderOptions& options) {
+  // one mesh: the environment's faces light grey, each placed object's its own colour
+  const Eigen::Index nv = env.V.rows(), nf = env.F.rows();
+  const Eigen::Index ov = object.V.rows(), of = object.F.rows();
+  const Eigen::Index poses = Eigen::Index(X_WO.size());
+  Mesh scene;
+  scene.V.resize(nv + poses * ov, 3);
+  scene.F.resize(nf + poses * of, 3);
+  scene.V.topRows(nv) = env.V;
+  scene.F.topRows(nf) = env.F;
+  std::vector<int32_t> colour(size_t(nf + poses * of), kLightGrey);
+  Eigen::AlignedBox3d placed;
+  for (Eigen::Index k = 0; k < poses; ++k) {
+    for (Eigen::Index v = 0; v < ov; ++v) {
+      const Eigen::Vector3d p_W = X_WO[size_t(k)] * Eigen::Vector3d(object.V.row(v).transpose());
+      scene.V.row(nv + k * ov + v) = p_W.transpose();
+      placed.extend(p_W);
+    }
+    scene.F.middleRows(nf + k * of, of) = object.F.array() + int32_t(nv + k * ov);
+    std::fill(colour.begin() + nf + k * of, colour.begin() + nf + (k + 1) * of,
+              int32_t(k == 0 ? 1 : 2));
+  }
+  // the view: the objects and three times their size around them
+  RenderOptions o = options;
+  if (!o.focus_W && poses > 0) {
+    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(placed.sizes().maxCoeff());
+    o.focus_W = Eigen::AlignedBox3d(placed.min() - margin, placed.max() + margin);
+  }
+  return render_clusters(scene, colour, o);
 }
 
 void write_png(const std::string& path, const Image& image) {

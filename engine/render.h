@@ -3,7 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,12 +25,23 @@ struct RenderOptions {
   int width = 800;
   int height = 600;
   Eigen::Vector3d view_W = Eigen::Vector3d(-1.0, 1.3, -0.9);  ///< from the camera into the scene
+  /// When set: the camera fits this box of W (and sees only what lies within its size of it)
+  /// instead of the whole model.
+  std::optional<Eigen::AlignedBox3d> focus_W;
 };
 
 /// Each cluster in its own colour (hues spread by the golden ratio), shaded by the angle to the
 /// view, on white. face_cluster: #F cluster ids (any non-negative ints; -1 draws grey).
 Image render_clusters(const Mesh& mesh, const std::vector<int32_t>& face_cluster,
                       const RenderOptions& options = {});
+
+/// A placement's picture: the environment `env` in light grey and the object at each pose of
+/// X_WO (#P poses of its frame O in W) in colour (the first in one, the others in another), the
+/// view fitted (unless options.focus_W says otherwise) to the placed objects and three times
+/// their size around them.
+Image render_placement(const Mesh& env, const Mesh& object,
+                       const std::vector<Eigen::Isometry3d>& X_WO,
+                       const RenderOptions& options = {});
 
 /// Write an image as PNG; throws InputError naming `path` when it cannot be written.
 void write_png(const std::string& path, const Image& image);

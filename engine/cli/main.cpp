@@ -378,6 +378,10 @@ int main(int argc, char** argv) {
   place->add_option("--export", export_path,
                     "Write the environment with the best placement (every one with --all) to "
                     "this .glb or .ply file");
+  std::string place_render;
+  place->add_option("--render", place_render,
+                    "Write a picture of the best placement (every one with --all) on the "
+                    "environment to this PNG file");
   bool validate = false;
   place->add_flag("--validate", validate,
                   "Drop each reported placement in Bullet for 2 s and say whether it stays "
@@ -635,8 +639,7 @@ int main(int argc, char** argv) {
       "clustering beside the paper's Table I, where each object went on each environment, "
       "the clusters, the rejections, the stage timings, what failed)");
   report_cmd->add_option("DB", report_db, "The sweep's result store")->required();
-  report_cmd->add_option("--out", report_out, "The report's folder (made if missing)")
-      ->required();
+  report_cmd->add_option("--out", report_out, "The report's folder (made if missing)")->required();
   report_cmd
       ->add_option("--max-heatmaps", report_options.max_heatmaps,
                    "Picture at most this many (object, environment) pairs; the rest are a table")
@@ -761,6 +764,17 @@ int main(int argc, char** argv) {
           }
         }
         plinth::export_scene(export_path, env->model().mesh, object->model().mesh, poses);
+      }
+      if (!place_render.empty()) {
+        std::vector<Eigen::Isometry3d> poses;
+        for (const plinth::Placement& p : result.placements) {
+          poses.push_back(p.X_WO);
+          if (!place_options.all) {
+            break;
+          }
+        }
+        plinth::write_png(place_render,
+                          plinth::render_placement(env->model().mesh, object->model().mesh, poses));
       }
       std::cout << plinth::placement_text(*object, *env, result) << verdicts;
       return 0;

@@ -58,5 +58,33 @@ TEST(Render, PngDecodesWithTheRequestedSize) {
                InputError);
 }
 
+TEST(Render, APlacementShowsTheObjectInItsColourOnTheGreyEnvironment) {
+  const Model table = load_model("gen:table");
+  const Model cube = load_model("gen:cube");  // side 0.1, centred on its frame
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(0.2, 0.1, 0.8);  // resting on the top (z = 0.75)
+  RenderOptions o;
+  o.width = 160;
+  o.height = 120;
+  const Image im = render_placement(table.mesh, cube.mesh, {X_WO}, o);
+  // the view is fitted to the cube: its colour at the centre, and the table's grey around it
+  const uint8_t* centre = &im.bgr[(60 * 160 + 80) * 3];
+  EXPECT_FALSE(centre[0] == centre[1] && centre[1] == centre[2]);
+  int64_t grey = 0, coloured = 0;
+  for (size_t p = 0; p < im.bgr.size(); p += 3) {
+    const bool is_grey = im.bgr[p] == im.bgr[p + 1] && im.bgr[p + 1] == im.bgr[p + 2];
+    grey += is_grey && im.bgr[p] != 255 ? 1 : 0;
+    coloured += is_grey ? 0 : 1;
+  }
+  EXPECT_GT(grey, 160 * 120 / 10);
+  EXPECT_GT(coloured, 160 * 120 / 40);
+  EXPECT_LT(coloured, 160 * 120 / 2);
+  // two poses: a second colour
+  Eigen::Isometry3d X_WO2 = X_WO;
+  X_WO2.translation().x() -= 0.15;
+  EXPECT_GT(colours(render_placement(table.mesh, cube.mesh, {X_WO, X_WO2}, o)).size(),
+            colours(im).size());
+}
+
 }  // namespace
 }  // namespace plinth

@@ -202,8 +202,13 @@ TEST(Cli, PlaceJsonInTheDocumentedFormatAndAnExport) {
   const CliRun r = plinth(
       "place --object gen:cube --env gen:table --click 0.1,0.05,0.75 --all "
       "--yaw-steps 2 --json " +
-      json + " --export " + glb);
+      json + " --export " + glb + " --render " + json + ".png");
   ASSERT_EQ(r.code, 0) << r.err;
+  // the picture: of the default size
+  const cv::Mat picture = cv::imread(json + ".png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(picture.empty());
+  EXPECT_EQ(picture.cols, 800);
+  EXPECT_EQ(picture.rows, 600);
   EXPECT_THAT(r.out, HasSubstr("placements   24"));
   std::ifstream f(json);
   const nlohmann::json j = nlohmann::json::parse(f);
@@ -754,6 +759,29 @@ TEST(Cli, HeatmapBadInputExitsTwoAndWritesNothing) {
     EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
     EXPECT_FALSE(std::filesystem::exists(png)) << c.args;
   }
+}
+
+TEST(Cli, ReportOfASweepAndBadInput) {
+  const std::string dir = test::temp_dir().string();
+  const std::string db = dir + "/sweep.db";
+  ASSERT_EQ(plinth("sweep --objects gen:cube --envs gen:table --clicks grid:0.2 --db " + db).code,
+            0);
+  const CliRun r = plinth("report " + db + " --out " + dir + "/report --width 320");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("report       " + dir + "/report/index.html"));
+  EXPECT_THAT(r.out, HasSubstr("1 heatmaps, 2 cluster renders"));
+  const cv::Mat heatmap = cv::imread(dir + "/report/images/heatmap-o0-e0.png");
+  ASSERT_FALSE(heatmap.empty());
+  EXPECT_EQ(heatmap.cols, 320);
+  // not a store; a width out of range; no --out
+  for (const std::string& args :
+       {"report " + dir + "/none.db --out " + dir + "/x",
+        "report " + db + " --out " + dir + "/x --width 10", "report " + db}) {
+    const CliRun bad = plinth(args);
+    EXPECT_EQ(bad.code, 2) << args;
+    EXPECT_FALSE(bad.err.empty()) << args;
+  }
+  EXPECT_THAT(plinth("report " + dir + "/none.db --out " + dir + "/x").err, HasSubstr("none.db"));
 }
 
 }  // namespace
