@@ -11,9 +11,13 @@
 #include "datasets/generated/generated_models.h"
 #include "engine/clusters.h"
 #include "engine/error.h"
+#include "engine/heatmap.h"
+#include "engine/heatmap_image.h"
 #include "engine/model.h"
 #include "engine/model_summary.h"
 #include "engine/placement.h"
+#include "engine/report.h"
+#include "engine/sweep.h"
 
 namespace plinth {
 namespace {
@@ -81,9 +85,77 @@ bool print_placement(const std::string& label, const std::string& object, const 
   }
 }
 
+// the showcase's sweep, its report and a heatmap, written into `dir`
+bool showcase(const std::optional<std::filesystem::path>& datasets,
+              const std::filesystem::path& dir, std::ostream& out) {
+  try {
+    // a fresh folder and store
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+      throw InputError(dir.string(), "cannot make the demo's folder: " + ec.message());
+    }
+    const std::filesystem::path db = dir / "sweep.db";
+    for (const char* suffix : {"", "-wal", "-shm"}) {
+      std::filesystem::remove(db.string() + suffix, ec);
+    }
+    // generated objects (and two YCB scans) on three generated environments, a grid of clicks
+    SweepSpec spec;
+    spec.objects = sweep_models({"gen:cube:side=0.06", "gen:mug", "gen:l_shape"});
+    if (datasets) {
+      for (const char* ycb : {"ycb/025_mug.ply", "ycb/003_cracker_box.ply"}) {
+        spec.objects.push_back(sweep_models({(*datasets / ycb).string()})[0]);
+      }
+    }
+    spec.envs = sweep_models({"gen:table", "gen:shelf", "gen:plate_with_hole:size=0.5,hole=0.12"});
+    spec.clicks = parse_click_set("grid:0.1");
+    spec.place.clearance = false;
+    SweepSummary s;
+    {
+      ResultStore store(db);
+      s = run_sweep(spec, store);
+    }
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "%lld jobs (%zu objects x 3 environments x a 10 cm grid of clicks) in %.2f s, "
+                  "%lld with a placement\n",
+                  static_cast<long long>(s.jobs), spec.objects.size(), s.time_s,
+                  static_cast<long long>(s.found));
+    out << "\nsweep (plinth sweep --objects ... --envs ... --clicks grid:0.1)\n" << line;
+    // its report
+    ReportOptions report_options;
+    report_options.image_width = 400;
+    const ReportSummary r = write_report(db, dir / "report", report_options);
+    // and the heatmap of a cube on the plate with full support
+    HeatmapOptions h;
+    h.resolution = 0.01;
+    h.place.full_support = true;
+    const std::shared_ptr<const PlacementModel> env =
+        load_placement_model("gen:plate_with_hole:size=0.5,hole=0.12");
+    const Heatmap map = compute_heatmap(load_placement_model("gen:cube:side=0.06"), env, h);
+    const HeatmapLayout layout = heatmap_layout(map.view, {500, 0});
+    const Image view = render_top_view(*env, map.view, layout);
+    write_png((dir / "heatmap.png").string(), value_image(map, layout, view));
+    write_png((dir / "heatmap-rejected.png").string(), verdict_image(map, layout, view));
+    out << "\nheatmap (plinth heatmap --object gen:cube:side=0.06 --env "
+           "gen:plate_with_hole:size=0.5,hole=0.12 --full-support --resolution 0.01)\n"
+        << map.counts[size_t(CellVerdict::kNone)] << " of " << map.width * map.height
+        << " cells hold the cube, " << map.counts[size_t(CellVerdict::kInclusion)]
+        << " overhang an edge or the hole, " << map.counts[size_t(CellVerdict::kNoSurface)]
+        << " have no surface\n";
+    out << "\nopen " << r.index.string() << "\n  and  " << (dir / "heatmap.png").string() << ", "
+        << (dir / "heatmap-rejected.png").string() << "\n";
+    return true;
+  } catch (const std::exception& e) {
+    out << "demo sweep: error: " << e.what() << "\n";
+    return false;
+  }
+}
+
 }  // namespace
 
-int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream& out) {
+int run_demo(const std::optional<std::filesystem::path>& datasets, const std::filesystem::path& dir,
+             std::ostream& out) {
   char header[256];
   std::snprintf(header, sizeof header, "%-34s %-22s %8s %-13s %10s %11s %8s %8s %8s  %s\n", "model",
                 "format", "tris", "closed", "area m2", "volume m3", "load ms", "clusters",
@@ -135,6 +207,7 @@ int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream&
   ok = print_placement("mug on a 1 cm bar", "gen:mug:handle_low=0.02,handle_high=0.09",
                        "gen:bar_on_posts:bar=0.01,post=0.01", {0.05, 0.0, 0.3}, out) &&
        ok;
+  ok = showcase(datasets, dir, out) && ok;
   out << "\nmore: plinth info MODEL [--json], plinth cluster MODEL [--json F] [--render PNG],\n"
       << "      plinth place --object O --env E --click X,Y,Z [--json F] [--export F.glb]\n"
       << "                   [--validate] [--robot URDF --base X,Y,Z [--reach-map auto]],\n"
@@ -142,6 +215,7 @@ int run_demo(const std::optional<std::filesystem::path>& datasets, std::ostream&
       << "      plinth reach-map --robot URDF [--check N],\n"
       << "      plinth sweep --objects O... --envs E... --clicks grid:M --db F, plinth export F "
          "--csv,\n"
+      << "      plinth heatmap --object O --env E --png F [--level Z], plinth report F --out D,\n"
       << "      plinth models, plinth --help\n";
   return ok ? 0 : 1;
 }

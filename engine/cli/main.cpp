@@ -658,7 +658,13 @@ int main(int argc, char** argv) {
                          "unset)");
 
   // plinth demo
-  auto* demo = app.add_subcommand("demo", "Load, repair and summarise generated and real models");
+  std::string demo_dir = (std::filesystem::temp_directory_path() / "plinth-demo").string();
+  auto* demo = app.add_subcommand(
+      "demo",
+      "Load, repair and summarise generated and real models, place objects on analytic cases, "
+      "then a small sweep with its report and a heatmap");
+  demo->add_option("--out", demo_dir, "Folder of the sweep's store, report and heatmap")
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -929,7 +935,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (demo->parsed()) {
-      return plinth::run_demo(plinth::shared_datasets(), std::cout);
+      return plinth::run_demo(plinth::shared_datasets(), demo_dir, std::cout);
     }
   } catch (const plinth::InputError& e) {
     std::cerr << "plinth: error: " << e.what() << "\n";

@@ -679,12 +679,20 @@ TEST(Cli, ModelsListsEveryGenerator) {
 }
 
 TEST(Cli, DemoRunsWithoutTheSharedDatasets) {
-  const CliRun r = plinth("demo");
+  const std::string dir = (test::temp_dir() / "demo").string();
+  const CliRun r = plinth("demo --out " + dir);
   // PLINTH_DATASETS is not overridden here: the demo shows real models when the folder exists
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("mug"));
+  // the showcase: a sweep, its report and a heatmap, and where to look
+  EXPECT_THAT(r.out, HasSubstr("open " + dir + "/report/index.html"));
+  for (const char* file : {"/report/index.html", "/heatmap.png", "/heatmap-rejected.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + file)) << file;
+  }
+  // and again into the same folder: a fresh store, not an error
+  EXPECT_EQ(plinth("demo --out " + dir).code, 0);
   const std::string missing = "PLINTH_DATASETS=" + (test::temp_dir() / "none").string() + " ";
-  const std::string cmd = missing + std::string(PLINTH_BINARY) + " demo";
+  const std::string cmd = missing + std::string(PLINTH_BINARY) + " demo --out " + dir;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
