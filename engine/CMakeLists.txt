@@ -35,6 +35,13 @@ add_library(plinth_engine STATIC
   validation.cpp
 )
 target_include_directories(plinth_engine PUBLIC ${PROJECT_SOURCE_DIR})
+# the report page's style and script, from reports/, as a generated header
+file(READ ${PROJECT_SOURCE_DIR}/reports/report.css PLINTH_REPORT_CSS)
+file(READ ${PROJECT_SOURCE_DIR}/reports/report.js PLINTH_REPORT_JS)
+configure_file(report_assets.h.in ${PROJECT_BINARY_DIR}/generated/engine/report_assets.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/reports/report.css ${PROJECT_SOURCE_DIR}/reports/report.js)
+target_include_directories(plinth_engine PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(plinth_engine PRIVATE
                            PLINTH_DATASETS_DEFAULT="${PLINTH_DATASETS_DEFAULT}")
 target_link_libraries(plinth_engine

@@ -18,6 +18,7 @@
 #include "engine/heatmap.h"
 #include "engine/heatmap_image.h"
 #include "engine/render.h"
+#include "engine/report_assets.h"
 #include "engine/result_store.h"
 #include "engine/sweep.h"
 
@@ -115,50 +116,19 @@ double quantile(std::vector<double>& xs, double q) {
   return xs[size_t(std::lround(q * double(xs.size() - 1)))];
 }
 
-// the page's style and its check that every picture loaded (a console error and a banner
-// when one did not)
-constexpr const char* kHead = R"html(<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<title>plinth report</title>
-<style>
-body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1200px; color: #222;
-       padding: 0 1em; }
-h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; }
-table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
-th, td { border: 1px solid #ddd; padding: 0.25em 0.6em; text-align: right; }
-th { background: #f3f3f3; } td.l, th.l { text-align: left; }
-.figs { display: flex; flex-wrap: wrap; gap: 1em; }
-figure { margin: 0; } figcaption { font-size: 0.85em; max-width: 480px; }
-.bar { display: inline-block; height: 0.8em; background: #4a7; vertical-align: middle; }
-.note { color: #a50; } .error { color: #b00; }
-#broken { display: none; background: #fdd; padding: 0.5em; }
-</style>
-</head>
-<body>
-<p id="broken"></p>
-)html";
+// the page's head, with its style, and its tail, with the check that every picture loaded
+// (reports/report.css and reports/report.js, embedded at build time)
+std::string page_head() {
+  return std::string(
+             "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+             "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+             "<title>plinth report</title>\n<style>\n") +
+         kReportCss + "</style>\n</head>\n<body>\n<p id=\"broken\"></p>\n";
+}
 
-constexpr const char* kTail = R"html(<script>
-window.addEventListener('load', function () {
-  var images = Array.prototype.slice.call(document.images);
-  var broken = images.filter(function (i) { return !(i.complete && i.naturalWidth > 0); });
-  document.body.setAttribute('data-images', String(images.length));
-  document.body.setAttribute('data-broken-images', String(broken.length));
-  if (broken.length > 0) {
-    var p = document.getElementById('broken');
-    p.textContent = broken.length + ' pictures did not load: ' +
-        broken.map(function (i) { return i.getAttribute('src'); }).join(', ');
-    p.style.display = 'block';
-    console.error('plinth report: ' + p.textContent);
-  }
-});
-</script>
-</body>
-</html>
-)html";
+std::string page_tail() {
+  return std::string("<script>\n") + kReportJs + "</script>\n</body>\n</html>\n";
+}
 
 // a model of the sweep loaded again as the store's description says
 std::shared_ptr<const PlacementModel> reload(const SweepModel& m,
@@ -398,7 +368,7 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
 
   // the page
   std::ostringstream html;
-  html << kHead;
+  html << page_head();
   const std::time_t now = std::time(nullptr);
   char when[64];
   std::strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
@@ -611,7 +581,7 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
   if (listed > 100) {
     html << "<p>and " << listed - 100 << " more failed jobs.</p>\n";
   }
-  html << kTail;
+  html << page_tail();
   summary.index = out / "index.html";
   write_file_atomically(summary.index.string(), html.str());
   return summary;

@@ -148,6 +148,19 @@ TEST(Report, HeadlessChromiumShowsItWithEveryPictureAndNoConsoleError) {
   EXPECT_NE(after.find("data-broken-images=\"0\""), std::string::npos);
   const std::string messages = read_text(log);
   EXPECT_EQ(messages.find("CONSOLE"), std::string::npos) << messages;
+  // (the check itself: a picture taken away is counted and named on the console)
+  {
+    const fs::path moved = test::temp_dir() / "moved.png";
+    const fs::path taken = out / image_sources(read_text(r.index)).front();
+    fs::rename(taken, moved);
+    ASSERT_EQ(std::system(("timeout 120 " + browser + flags + " --dump-dom " + url + " > " +
+                           dom.string() + " 2> " + log.string())
+                              .c_str()),
+              0);
+    EXPECT_NE(read_text(dom).find("data-broken-images=\"1\""), std::string::npos);
+    EXPECT_NE(read_text(log).find("CONSOLE"), std::string::npos);
+    fs::rename(moved, taken);
+  }
   // a screenshot: of the window's size, with the heatmaps' colours in it
   const fs::path shot = test::temp_dir() / "shot.png";
   ASSERT_EQ(std::system(("timeout 120 " + browser + flags +
