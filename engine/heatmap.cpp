@@ -197,6 +197,14 @@ Heatmap compute_heatmap(std::shared_ptr<const PlacementModel> object,
   map.view = top_view(*env, options.place.gravity_W, options.level);
   map.levels = supporting_levels(*env, options.place.gravity_W, kLevelSlope, kLevelMinArea);
 
+  // (only the region asked for)
+  if (options.region) {
+    map.view.lo = map.view.lo.cwiseMax(options.region->min());
+    map.view.hi = map.view.hi.cwiseMin(options.region->max());
+    if (!(map.view.lo.array() < map.view.hi.array()).all()) {
+      throw std::invalid_argument("the heatmap's region does not overlap the environment's view");
+    }
+  }
   // the grid: cells of the resolution, centred on the view's extent
   const Eigen::Vector2d extent = map.view.hi - map.view.lo;
   const double w = std::max(1.0, std::ceil(extent.x() / options.resolution - 1e-9));

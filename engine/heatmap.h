@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -83,6 +84,8 @@ CellVerdict job_verdict(const JobRow& row);
 struct HeatmapOptions {
   double resolution = 0.02;     ///< a cell's side, metres
   std::optional<double> level;  ///< a supporting level's height: its view (top_view)
+  /// When set: only this part of the view (corners along its axes e1, e2, metres).
+  std::optional<Eigen::AlignedBox2d> region;
   HeatmapValue value = HeatmapValue::kMargin;
   /// The search's options (for the cells, click_only is set and clearance unset; `all` with
   /// kPoses).

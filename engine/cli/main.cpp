@@ -425,6 +425,13 @@ int main(int argc, char** argv) {
   heatmap->add_option("--level", heatmap_level,
                       "The view of the supporting level nearest this height, metres (a shelf's "
                       "board: cut under the level above it)");
+  std::vector<double> heatmap_region;
+  heatmap
+      ->add_option("--region", heatmap_region,
+                   "Map only this part of the view: X0,Y0,X1,Y1 along its axes (x and y when "
+                   "gravity is -z), metres")
+      ->delimiter(',')
+      ->expected(4);
   heatmap
       ->add_option("--value", heatmap_value,
                    "margin: the best placement's stability margin; yaws: the number of feasible "
@@ -808,6 +815,14 @@ int main(int argc, char** argv) {
       command.options = heatmap_options;
       command.options.place = heatmap_search.options(cache_dir);
       command.options.level = heatmap_level;
+      if (!heatmap_region.empty()) {
+        command.options.region =
+            Eigen::AlignedBox2d(Eigen::Vector2d(heatmap_region[0], heatmap_region[1]),
+                                Eigen::Vector2d(heatmap_region[2], heatmap_region[3]));
+        if (!(heatmap_region[0] < heatmap_region[2] && heatmap_region[1] < heatmap_region[3])) {
+          throw std::invalid_argument("--region X0,Y0,X1,Y1 needs X0 < X1 and Y0 < Y1");
+        }
+      }
       command.options.value =
           heatmap_value == "yaws" ? plinth::HeatmapValue::kPoses : plinth::HeatmapValue::kMargin;
       command.options.cache_dir = cache_dir;

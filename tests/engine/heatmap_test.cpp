@@ -224,6 +224,21 @@ TEST(Heatmap, AStoreKeepsTheCellsSoARerunComputesNothing) {
   EXPECT_THROW(compute_heatmap(prepared("gen:cube:side=0.05"), table, options), InputError);
 }
 
+TEST(Heatmap, ARegionMapsOnlyItsPartOfTheView) {
+  HeatmapOptions options;
+  options.resolution = 0.05;
+  options.region = Eigen::AlignedBox2d(Eigen::Vector2d(0.0, -0.1), Eigen::Vector2d(2.0, 0.1));
+  const Heatmap map = compute_heatmap(prepared("gen:cube"), prepared("gen:table"), options);
+  // the table's top is 1.2 by 0.8 about the origin: x from 0 to 0.6, y from -0.1 to 0.1
+  EXPECT_EQ(map.width, 12);
+  EXPECT_EQ(map.height, 4);
+  EXPECT_NEAR(map.view.lo.x(), 0.0, 1e-9);
+  EXPECT_EQ(map.counts[size_t(CellVerdict::kNone)], 12 * 4);  // the last column 2.5 cm inside
+  options.region = Eigen::AlignedBox2d(Eigen::Vector2d(5, 5), Eigen::Vector2d(6, 6));
+  EXPECT_THROW(compute_heatmap(prepared("gen:cube"), prepared("gen:table"), options),
+               std::invalid_argument);
+}
+
 TEST(Heatmap, BadInputIsAClearError) {
   HeatmapOptions options;
   options.resolution = 0;

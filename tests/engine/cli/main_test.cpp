@@ -761,6 +761,8 @@ TEST(Cli, HeatmapBadInputExitsTwoAndWritesNothing) {
            Case{"--env gen:table --value best", "--value"},
            Case{"--env gen:table --resolution 0.00001", "cells; at most"},
            Case{"--env gen:table --contact 9,9,9", "gen:cube"},
+           Case{"--env gen:table --region 1,0,0,1", "X0 < X1"},
+           Case{"--env gen:table --region 5,5,6,6", "does not overlap"},
        }) {
     const CliRun r = plinth(base + " " + c.args);
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
