@@ -16,6 +16,7 @@ plinth_add_benchmark(cluster_bench)
 plinth_add_benchmark(place_bench)
 plinth_add_benchmark(reach_bench)
 plinth_add_benchmark(sweep_bench)
+plinth_add_benchmark(heatmap_bench)
 target_compile_definitions(reach_bench PRIVATE PLINTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(place_bench PRIVATE embree)
 # the peer: CGAL's VSA, in its own translation unit
@@ -37,6 +38,8 @@ add_custom_target(bench-run
           --benchmark_out_format=json --benchmark_repetitions=3
           --benchmark_report_aggregates_only=true
   COMMAND $<TARGET_FILE:sweep_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/sweep_bench.json
+          --benchmark_out_format=json
+  COMMAND $<TARGET_FILE:heatmap_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/heatmap_bench.json
           --benchmark_out_format=json
   DEPENDS ${PLINTH_BENCH_TARGETS}
   USES_TERMINAL)
