@@ -53,6 +53,12 @@ void bind_real(sqlite3_stmt* s, int k, double v) {
   }
 }
 
+// a text column, "" for NULL
+std::string column_text(sqlite3_stmt* s, int c) {
+  const unsigned char* t = sqlite3_column_text(s, c);
+  return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+}
+
 void bind_text(sqlite3_stmt* s, int k, const std::string& v) {
   sqlite3_bind_text(s, k, v.c_str(), int(v.size()), SQLITE_TRANSIENT);
 }
@@ -252,10 +258,7 @@ std::vector<JobRow> ResultStore::jobs() const {
     return sqlite3_column_type(q.s, c) == SQLITE_NULL ? std::nan("")
                                                       : sqlite3_column_double(q.s, c);
   };
-  const auto text = [&](int c) {
-    const unsigned char* t = sqlite3_column_text(q.s, c);
-    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
-  };
+  const auto text = [&](int c) { return column_text(q.s, c); };
   std::vector<JobRow> out;
   int rc;
   while ((rc = sqlite3_step(q.s)) == SQLITE_ROW) {
@@ -306,10 +309,7 @@ std::vector<ModelRow> ResultStore::models() const {
               "SELECT id, role, source, class, triangles, clusters, load_s, cluster_s, cache, "
               "repairs, error FROM models ORDER BY role DESC, id",
               path_);
-  const auto text = [&](int c) {
-    const unsigned char* t = sqlite3_column_text(q.s, c);
-    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
-  };
+  const auto text = [&](int c) { return column_text(q.s, c); };
   std::vector<ModelRow> out;
   int rc;
   while ((rc = sqlite3_step(q.s)) == SQLITE_ROW) {
