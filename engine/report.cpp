@@ -139,11 +139,81 @@ std::shared_ptr<const PlacementModel> reload(const SweepModel& m,
   return load_placement_model(m.source, m.load, cache_dir);
 }
 
-}  // namespace
+// a model's source by id, or "#id" when the store has no row of it
+std::string model_name(const std::vector<const ModelRow*>& list, int32_t id) {
+  return size_t(id) < list.size() && list[size_t(id)] ? list[size_t(id)]->source
+                                                      : "#" + std::to_string(id);
+}
 
-ReportSummary write_report(const std::filesystem::path& db, const std::filesystem::path& out,
-                           const ReportOptions& options) {
+// a report being written: what the store holds, the pictures made of it, and the page's sections
+class ReportWriter {
+ public:
+  ReportWriter(const std::filesystem::path& db, const std::filesystem::path& out,
+               const ReportOptions& options)
+      : db(db), out(out), options(options) {}
+
+  // read the store, make the pictures, write the page last
+  ReportSummary write() {
+    read_store();
+    clear_folder();
+    load_models();
+    draw_heatmaps();
+    draw_renders();
+    std::ostringstream html;
+    html << page_head();
+    header(html);
+    sweep_section(html);
+    models_section(html);
+    outcome_section(html);
+    timing_section(html);
+    figures_section(html);
+    failures_section(html);
+    html << page_tail();
+    summary.index = out / "index.html";
+    write_file_atomically(summary.index.string(), html.str());
+    return summary;
+  }
+
+ private:
+  void read_store();
+  void clear_folder();
+  void load_models();
+  void draw_heatmaps();
+  void draw_renders();
+  void header(std::ostream& html) const;
+  void sweep_section(std::ostream& html) const;
+  void models_section(std::ostream& html) const;
+  void outcome_section(std::ostream& html) const;
+  void timing_section(std::ostream& html) const;
+  void figures_section(std::ostream& html) const;
+  void failures_section(std::ostream& html) const;
+
+  const std::filesystem::path db, out;
+  const ReportOptions options;
   ReportSummary summary;
+  // the store: its rows, the models by role and id, its description of the sweep
+  std::vector<JobRow> jobs;
+  std::vector<ModelRow> models;
+  std::vector<const ModelRow*> objects, envs;
+  nlohmann::json described;
+  // the jobs by (object, environment) pair, their verdicts and rejections
+  std::map<std::pair<int32_t, int32_t>, std::vector<size_t>> pairs;
+  std::array<int64_t, kCellVerdicts> verdicts{};
+  std::array<int64_t, kPlacementTests> rejected{};
+  int64_t found = 0, failed = 0;
+  // the models loaded again, and the pictures
+  std::vector<SweepModel> object_specs, env_specs;
+  Eigen::Vector3d gravity_W = Eigen::Vector3d(0, 0, -1);
+  std::optional<ClickSet> sweep_clicks;
+  std::vector<std::pair<int32_t, int32_t>> pictured;
+  std::vector<std::pair<bool, int32_t>> rendered;  // (is_env, id)
+  std::vector<std::shared_ptr<const PlacementModel>> env_models, object_models;
+  std::vector<std::vector<std::pair<std::string, std::string>>> heatmap_files;  // (file, caption)
+  std::vector<std::string> render_files;
+};
+
+// the rows, the models and the description; the jobs by pair, their verdicts
+void ReportWriter::read_store() {
   if (!std::filesystem::is_regular_file(db)) {
     throw InputError(db.string(), "no such result store");
   }
@@ -151,14 +221,40 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
   if (store.value("fingerprint").empty()) {
     throw InputError(db.string(), "the result store holds no sweep");
   }
-  const std::vector<JobRow> jobs = store.jobs();
-  const std::vector<ModelRow> models = store.models();
+  jobs = store.jobs();
+  models = store.models();
   summary.rows = int64_t(jobs.size());
   summary.jobs = std::stoll(store.value("jobs"));
-  nlohmann::json described;
   if (!store.value("spec").empty()) {
     described = nlohmann::json::parse(store.value("spec"), nullptr, false);
   }
+  // the models by role and id
+  for (const ModelRow& m : models) {
+    auto& list = m.role == "object" ? objects : envs;
+    if (size_t(m.id) >= list.size()) {
+      list.resize(size_t(m.id) + 1, nullptr);
+    }
+    list[size_t(m.id)] = &m;
+  }
+
+  // the jobs by (object, environment) pair, and each one's verdict
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    const JobRow& j = jobs[k];
+    if (!j.error.empty()) {
+      ++failed;
+      continue;
+    }
+    pairs[{j.object, j.env}].push_back(k);
+    ++verdicts[size_t(job_verdict(j))];
+    found += j.has_best ? 1 : 0;
+    for (int t = 0; t < kPlacementTests; ++t) {
+      rejected[size_t(t)] += j.rejected[size_t(t)];
+    }
+  }
+}
+
+// the folder, made if missing, without an earlier report's pictures
+void ReportWriter::clear_folder() {
   // the folder and its pictures' folder
   std::error_code ec;
   std::filesystem::create_directories(out / "images", ec);
@@ -174,44 +270,11 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
       std::filesystem::remove(entry.path(), ec);
     }
   }
+}
 
-  // the models by role and id
-  std::vector<const ModelRow*> objects, envs;
-  for (const ModelRow& m : models) {
-    auto& list = m.role == "object" ? objects : envs;
-    if (size_t(m.id) >= list.size()) {
-      list.resize(size_t(m.id) + 1, nullptr);
-    }
-    list[size_t(m.id)] = &m;
-  }
-  const auto model_name = [](const std::vector<const ModelRow*>& list, int32_t id) {
-    return size_t(id) < list.size() && list[size_t(id)] ? list[size_t(id)]->source
-                                                        : "#" + std::to_string(id);
-  };
-
-  // the jobs by (object, environment) pair, and each one's verdict
-  std::map<std::pair<int32_t, int32_t>, std::vector<size_t>> pairs;
-  std::array<int64_t, kCellVerdicts> verdicts{};
-  std::array<int64_t, kPlacementTests> rejected{};
-  int64_t found = 0, failed = 0;
-  for (size_t k = 0; k < jobs.size(); ++k) {
-    const JobRow& j = jobs[k];
-    if (!j.error.empty()) {
-      ++failed;
-      continue;
-    }
-    pairs[{j.object, j.env}].push_back(k);
-    ++verdicts[size_t(job_verdict(j))];
-    found += j.has_best ? 1 : 0;
-    for (int t = 0; t < kPlacementTests; ++t) {
-      rejected[size_t(t)] += j.rejected[size_t(t)];
-    }
-  }
-
+// the models to picture, loaded again as the description says
+void ReportWriter::load_models() {
   // the models to load again: the environments of the pictured pairs, the rendered models
-  std::vector<SweepModel> object_specs, env_specs;
-  Eigen::Vector3d gravity_W(0, 0, -1);
-  std::optional<ClickSet> sweep_clicks;
   if (described.is_object()) {
     try {
       for (const nlohmann::json& m : described.at("objects")) {
@@ -233,22 +296,20 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
     summary.notes.push_back(
         "the store holds no description of its models (made by an older plinth): no pictures");
   }
-  std::vector<std::pair<int32_t, int32_t>> pictured;
   for (const auto& [pair, list] : pairs) {
     if (int(pictured.size()) < options.max_heatmaps && size_t(pair.second) < env_specs.size()) {
       pictured.push_back(pair);
     }
   }
   // (environments first, then objects, up to the cap)
-  std::vector<std::pair<bool, int32_t>> rendered;  // (is_env, id)
   for (size_t e = 0; e < env_specs.size() && int(rendered.size()) < options.max_renders; ++e) {
     rendered.emplace_back(true, int32_t(e));
   }
   for (size_t o = 0; o < object_specs.size() && int(rendered.size()) < options.max_renders; ++o) {
     rendered.emplace_back(false, int32_t(o));
   }
-  std::vector<std::shared_ptr<const PlacementModel>> env_models(env_specs.size()),
-      object_models(object_specs.size());
+  env_models.resize(env_specs.size());
+  object_models.resize(object_specs.size());
   std::vector<std::string> env_errors(env_specs.size()), object_errors(object_specs.size());
   std::vector<std::pair<bool, int32_t>> wanted = rendered;
   for (const auto& [o, e] : pictured) {
@@ -277,7 +338,10 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
                               " did not load again: " + object_errors[o]);
     }
   }
+}
 
+// each pictured pair's clicks over its environment's views
+void ReportWriter::draw_heatmaps() {
   // the heatmaps: each environment's views once (from above, or one per supporting level when
   // it has a few, as a shelf does), each pair's clicks over each view they lie in
   HeatmapImageOptions image_options;
@@ -288,7 +352,7 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
     Image base;
   };
   std::map<int32_t, std::vector<EnvView>> views;
-  std::vector<std::vector<std::pair<std::string, std::string>>> heatmap_files(pictured.size());
+  heatmap_files.resize(pictured.size());
   for (size_t k = 0; k < pictured.size(); ++k) {
     const auto [o, e] = pictured[k];
     const auto& env = env_models[size_t(e)];
@@ -347,9 +411,12 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
       ++summary.heatmaps;
     }
   }
+}
 
+// the models with their clusters
+void ReportWriter::draw_renders() {
   // the cluster renders
-  std::vector<std::string> render_files(rendered.size());
+  render_files.resize(rendered.size());
   for (size_t k = 0; k < rendered.size(); ++k) {
     const auto [is_env, id] = rendered[k];
     const auto& m = (is_env ? env_models : object_models)[size_t(id)];
@@ -365,15 +432,20 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
               render_clusters(m->model().mesh, m->clusters().face_cluster, ro));
     ++summary.renders;
   }
+}
 
+// the title and the store
+void ReportWriter::header(std::ostream& html) const {
   // the page
-  std::ostringstream html;
-  html << page_head();
   const std::time_t now = std::time(nullptr);
   char when[64];
   std::strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
   html << "<h1>plinth report</h1>\n<p>Store <code>" << esc(db.string()) << "</code>, written "
        << when << ".</p>\n";
+}
+
+// the sweep: jobs, rows, found, failed, clicks, switches, notes
+void ReportWriter::sweep_section(std::ostream& html) const {
   // the sweep
   html << "<h2>Sweep</h2>\n<table>\n"
        << "<tr><th class=\"l\">jobs</th><td>" << count(summary.jobs) << "</td></tr>\n"
@@ -400,7 +472,10 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
   for (const std::string& note : summary.notes) {
     html << "<p class=\"note\">" << esc(note) << "</p>\n";
   }
+}
 
+// every model, and the paper's Table I beside the nearest sizes
+void ReportWriter::models_section(std::ostream& html) const {
   // the models
   html << "<h2>Models and their clustering</h2>\n<table>\n<tr><th class=\"l\">role</th><th>id</th>"
           "<th class=\"l\">model</th><th class=\"l\">class</th><th>triangles</th><th>clusters</th>"
@@ -450,7 +525,10 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
     html << "</tr>\n";
   }
   html << "</table>\n";
+}
 
+// where the jobs ended and what each test rejected
+void ReportWriter::outcome_section(std::ostream& html) const {
   // the rejections
   const int64_t judged = std::max<int64_t>(1, summary.rows - failed);
   html << "<h2>Where the jobs ended</h2>\n<table>\n<tr><th class=\"l\">verdict (the last test "
@@ -470,7 +548,10 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
          << count(rejected[size_t(t)]) << "</td></tr>\n";
   }
   html << "</table>\n";
+}
 
+// the stages' times
+void ReportWriter::timing_section(std::ostream& html) const {
   // the stage timings
   double load_s = 0, cluster_s = 0;
   for (const ModelRow& m : models) {
@@ -503,7 +584,10 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
        << fixed(p95 * 1e3, 2) << "</td><td>" << fixed(worst * 1e3, 2) << "</td></tr>\n"
        << "</table>\n<p>Times are each stage's own wall time on one thread, summed over the "
           "sweep's models and jobs.</p>\n";
+}
 
+// the heatmaps (the other pairs as a table) and the cluster renders
+void ReportWriter::figures_section(std::ostream& html) const {
   // the heatmaps, then the other pairs as a table
   html << "<h2>Where each object went</h2>\n<p>Each click of the sweep over the environment "
           "seen from above, coloured by its verdict.</p>\n<div class=\"figs\">\n";
@@ -548,7 +632,10 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
          << " triangles</figcaption></figure>\n";
   }
   html << "</div>\n";
+}
 
+// the failed models and jobs
+void ReportWriter::failures_section(std::ostream& html) const {
   // what failed
   html << "<h2>Failures</h2>\n";
   int64_t failed_models = 0;
@@ -581,10 +668,13 @@ ReportSummary write_report(const std::filesystem::path& db, const std::filesyste
   if (listed > 100) {
     html << "<p>and " << listed - 100 << " more failed jobs.</p>\n";
   }
-  html << page_tail();
-  summary.index = out / "index.html";
-  write_file_atomically(summary.index.string(), html.str());
-  return summary;
+}
+
+}  // namespace
+
+ReportSummary write_report(const std::filesystem::path& db, const std::filesystem::path& out,
+                           const ReportOptions& options) {
+  return ReportWriter(db, out, options).write();
 }
 
 }  // namespace plinth
