@@ -3,12 +3,13 @@
 #   make test    install, build, run the whole test suite through ctest
 #   make build   build only (binary at build/plinth)
 #   make bench   build and run the benchmarks (results in build/bench-results/)
+#   make gate    the timing-regression gate; make bench-baseline updates its baseline
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
 GENERATOR := $(shell command -v ninja >/dev/null 2>&1 && echo Ninja || echo "Unix Makefiles")
 
-.PHONY: deps configure build demo test bench clean
+.PHONY: deps configure build demo test bench gate bench-baseline clean
 
 deps:
 	@.ci/install-deps
@@ -32,6 +33,18 @@ test: deps
 bench: deps
 	@$(MAKE) --no-print-directory build
 	cmake --build $(BUILD_DIR) --target bench-run
+
+# the timing-regression gate (callgrind counts per stage against bench/gate_baseline.txt)
+gate: deps
+	@$(MAKE) --no-print-directory configure
+	cmake --build $(BUILD_DIR) --target plinth_gate
+	bench/gate.sh --build $(BUILD_DIR)
+
+# a new baseline for the gate, on purpose: say why in the commit
+bench-baseline: deps
+	@$(MAKE) --no-print-directory configure
+	cmake --build $(BUILD_DIR) --target plinth_gate
+	bench/gate.sh --build $(BUILD_DIR) --update
 
 clean:
 	rm -rf $(BUILD_DIR)

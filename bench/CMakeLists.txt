@@ -23,6 +23,10 @@ target_link_libraries(place_bench PRIVATE embree)
 target_sources(cluster_bench PRIVATE vsa_peer.cpp)
 target_link_libraries(cluster_bench PRIVATE CGAL::CGAL)
 
+# the regression gate's workload (bench/gate.sh runs it under callgrind)
+add_executable(plinth_gate gate.cpp)
+target_link_libraries(plinth_gate PRIVATE plinth_engine TBB::tbb plinth_warnings)
+
 add_custom_target(bench-run
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PLINTH_BENCH_RESULTS}
   COMMAND $<TARGET_FILE:model_bench> --benchmark_out=${PLINTH_BENCH_RESULTS}/model_bench.json

@@ -538,9 +538,9 @@ void ReportWriter::outcome_section(std::ostream& html) const {
       continue;
     }
     html << "<tr><td class=\"l\">" << cell_verdict_name(CellVerdict(v)) << "</td><td>"
-         << count(verdicts[size_t(v)]) << "</td><td class=\"l\"><span class=\"bar\" style=\"width:"
-         << fixed(300.0 * double(verdicts[size_t(v)]) / double(judged), 0)
-         << "px\"></span></td></tr>\n";
+         << count(verdicts[size_t(v)]) << "</td><td class=\"l bar-cell\"><div class=\"bar\" "
+         << "style=\"width:" << fixed(300.0 * double(verdicts[size_t(v)]) / double(judged), 0)
+         << "px\"></div></td></tr>\n";
   }
   html << "</table>\n<table>\n<tr><th class=\"l\">test</th><th>candidates rejected</th></tr>\n";
   for (int t = 0; t < kPlacementTests; ++t) {

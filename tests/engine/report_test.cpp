@@ -2,6 +2,7 @@
 #include "engine/report.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -82,6 +83,21 @@ TEST(Report, APageOfTheSweepWithEveryPictureBesideIt) {
   EXPECT_NE(html.find("placement queries"), std::string::npos);
   EXPECT_NE(html.find("the level at"), std::string::npos);
   EXPECT_EQ(html.find("http"), std::string::npos);
+}
+
+TEST(Report, ThePageIsValidHtmlForTidy) {
+  if (!fs::exists("/usr/bin/tidy")) {
+    GTEST_SKIP() << "no tidy on this machine (apt-get install tidy)";
+  }
+  const ReportSummary r = write_report(small_store(), test::temp_dir() / "report");
+  // no error and no warning (tidy exits 1 on warnings, 2 on errors)
+  const fs::path log = test::temp_dir() / "tidy.txt";
+  const int status =
+      std::system(("tidy -e -q " + r.index.string() + " > " + log.string() + " 2>&1").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 0) << read_text(log);
+  // and a page it would reject is rejected
+  const std::string bad = test::write_file("bad.html", "<!DOCTYPE html><html><body><p>x</b>");
+  EXPECT_NE(WEXITSTATUS(std::system(("tidy -e -q " + bad + " > /dev/null 2>&1").c_str())), 0);
 }
 
 TEST(Report, CapsLimitThePicturesAndTheRestAreATable) {
