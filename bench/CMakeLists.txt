@@ -47,3 +47,11 @@ add_custom_target(bench-run
           --benchmark_out_format=json
   DEPENDS ${PLINTH_BENCH_TARGETS}
   USES_TERMINAL)
+# and their short Markdown table, where Python is there
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_custom_command(TARGET bench-run POST_BUILD
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/summarize.py ${PLINTH_BENCH_RESULTS}
+            > ${PLINTH_BENCH_RESULTS}/summary.md
+    COMMAND ${CMAKE_COMMAND} -E cat ${PLINTH_BENCH_RESULTS}/summary.md)
+endif()
