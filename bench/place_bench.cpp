@@ -3,7 +3,8 @@
 // table (all 102 parts, 94,916 triangles, one environment), warm: both models loaded, clustered
 // and prepared once. First feasible in rank order (the paper's planner) and every candidate
 // through every test (--all). Beside them, the ray throughput of the inclusion queries through
-// plinth's batches against raw rtcIntersect16 on random short rays over the same scene.
+// plinth's batches against raw rtcIntersect16 on random short rays over the same scene, the
+// collision test (FCL) at the query's feasible poses, and the stability kernel (settle_support).
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
@@ -12,6 +13,8 @@
 
 #include "bench/bench_models.h"
 #include "engine/placement.h"
+#include "kernels/mesh_collision.h"
+#include "kernels/settle_support.h"
 
 namespace plinth::bench {
 namespace {
@@ -203,6 +206,55 @@ void BM_RawEmbree16(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * packets * 16);
 }
 
+// the collision test alone: the mug's tree against the kitchen's at each feasible pose of the
+// query (every candidate), lifted by the 1 mm lift margin as the search does
+void BM_Collision(benchmark::State& state) {
+  const Scene& s = scene();
+  PlacementOptions options;
+  options.all = true;
+  options.clearance = false;
+  const PlacementResult r = place(*s.mug, *s.kitchen, kClick, options);
+  std::vector<Eigen::Isometry3d> poses;
+  for (const Placement& p : r.placements) {
+    Eigen::Isometry3d X_WO = p.X_WO;
+    X_WO.translation().z() += options.lift_margin;
+    poses.push_back(X_WO);
+  }
+  int64_t collided = 0;
+  for (auto _ : state) {
+    for (const Eigen::Isometry3d& X_WO : poses) {
+      collided += meshes_collide(s.mug->collision(), X_WO, s.kitchen->collision(),
+                                 Eigen::Isometry3d::Identity())
+                      ? 1
+                      : 0;
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(poses.size()));
+  state.counters["poses"] = double(poses.size());
+  benchmark::DoNotOptimize(collided);
+}
+
+// the stability kernel alone: settle_support on a captured bottom's supported samples (400
+// points of a 6 cm disk, 0.3 mm of noise, tilted 1 degree), the gravity line near its middle
+void BM_SettleSupport(benchmark::State& state) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<Eigen::Vector3d> points;
+  while (points.size() < 400) {
+    const Eigen::Vector2d p(0.03 * unit(random), 0.03 * unit(random));
+    if (p.norm() <= 0.03) {
+      points.emplace_back(p.x(), p.y(), 0.0003 * unit(random) + std::tan(0.0175) * p.x());
+    }
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(settle_support(points, {0.002, -0.001}, 0.00025, 0.05));
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(points.size()));
+}
+BENCHMARK(BM_SettleSupport)
+    ->Name("Stability/settle_support/400_points")
+    ->Unit(benchmark::kMicrosecond);
+
 const bool registered = [] {
   if (!find("ycb_mug") || !find("tum_kitchen")) {
     return false;  // the shared datasets are absent
@@ -216,6 +268,8 @@ const bool registered = [] {
                                  true, clearance)
         ->Unit(benchmark::kMillisecond);
   }
+  benchmark::RegisterBenchmark("Collision/ycb_mug_on_tum_kitchen/feasible_poses", BM_Collision)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Rays/inclusion_batches/tum_kitchen", BM_InclusionRays)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Rays/raw_rtcIntersect16_same_rays/tum_kitchen",
