@@ -311,7 +311,8 @@ std::vector<std::string> expand_model_paths(const std::vector<std::string>& path
 }
 
 SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
-                       const std::function<void(const SweepProgress&)>& progress) {
+                       const std::function<void(const SweepProgress&)>& progress,
+                       const std::atomic<bool>* stop) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -460,6 +461,10 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
       tbb::blocked_range<size_t>(0, pending.size(), 1),
       [&](const tbb::blocked_range<size_t>& range) {
         for (size_t k = range.begin(); k != range.end(); ++k) {
+          // (asked to stop: no job starts)
+          if (stop != nullptr && stop->load()) {
+            return;
+          }
           const int64_t id = pending[k];
           const JobRef& ref = jobs[size_t(id)];
           PlacementMemo* memo = memos[size_t(ref.env) * n_objects + size_t(ref.object)].get();
@@ -480,6 +485,7 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
   if (!gathered.empty()) {
     commit(std::move(gathered));
   }
+  summary.stopped = summary.skipped + summary.ran < summary.jobs;
   summary.time_s = elapsed();
   return summary;
 }

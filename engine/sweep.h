@@ -4,6 +4,7 @@
 // and one bad model fails only its own jobs.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -77,6 +78,7 @@ struct SweepSummary {
   int64_t jobs = 0, skipped = 0, ran = 0, failed = 0, found = 0;  ///< of this shard
   int64_t models = 0, failed_models = 0;
   double time_s = 0;
+  bool stopped = false;  ///< asked to stop before every job ran (what ran is committed)
 };
 
 /// The expansion of sweep paths: a folder of objects becomes its model files (recursively,
@@ -94,7 +96,11 @@ std::vector<std::string> expand_model_paths(const std::vector<std::string>& path
 /// at a time. The store's sweep table also keeps the description "spec": each model's
 /// sweep_model_json under "objects" and "envs", the click set's text, gravity and the search's
 /// switches.
+///
+/// With `stop`: once it reads true (set from a signal handler, say), no job starts; the jobs
+/// running finish and every finished row is committed before run_sweep returns, `stopped` set.
 SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
-                       const std::function<void(const SweepProgress&)>& progress = {});
+                       const std::function<void(const SweepProgress&)>& progress = {},
+                       const std::atomic<bool>* stop = nullptr);
 
 }  // namespace plinth

@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -21,6 +23,47 @@
 #include "engine/result_store.h"
 
 namespace plinth {
+namespace {
+
+// set by SIGTERM and SIGINT while a sweep runs: the sweep commits what finished and stops
+std::atomic<bool> stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void request_stop(int) { stop_requested.store(true); }
+
+// SIGTERM and SIGINT ask the sweep to stop while this lives; the old handlers come back after
+class StopOnSignals {
+ public:
+  StopOnSignals() {
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGTERM, &action, &old_term_);
+    sigaction(SIGINT, &action, &old_int_);
+  }
+  ~StopOnSignals() {
+    sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGINT, &old_int_, nullptr);
+  }
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  struct sigaction old_term_ {
+  }, old_int_{};
+};
+
+// what a stopped sweep says, and its exit code (128 + SIGTERM, as a terminated process's)
+int stopped_exit(const SweepSummary& s, const std::string& db) {
+  std::fprintf(stderr,
+               "plinth: stopped by a signal: %lld jobs of this run committed to %s, %lld left; "
+               "rerun the same command to resume\n",
+               static_cast<long long>(s.ran), db.c_str(),
+               static_cast<long long>(s.jobs - s.skipped - s.ran));
+  return 128 + SIGTERM;
+}
+
+}  // namespace
 
 std::function<void(const SweepProgress&)> progress_printer(const std::string& label,
                                                            const std::string& unit) {
@@ -106,7 +149,11 @@ int run_rank(SweepSpec spec, const std::string& db, int threads, const SweepExpo
     if (world.rank() == 0) {
       progress = progress_printer(label + ": ");
     }
-    s = run_sweep(spec, store, progress);
+    const StopOnSignals signals;
+    s = run_sweep(spec, store, progress, &stop_requested);
+    if (s.stopped) {
+      code = stopped_exit(s, rank_store_path(db, world.rank(), world.size()));
+    }
   } catch (const InputError& e) {
     std::fprintf(stderr, "plinth: error (%s): %s\n", label.c_str(), e.what());
     code = 2;
@@ -172,7 +219,14 @@ int run_sweep_command(SweepSpec spec, const std::string& db, int threads,
   // else one process (the whole sweep or one shard)
   const auto limit = thread_limit(threads, 1);
   ResultStore store(db);
-  const SweepSummary s = run_sweep(spec, store, progress_printer(""));
+  SweepSummary s;
+  {
+    const StopOnSignals signals;
+    s = run_sweep(spec, store, progress_printer(""), &stop_requested);
+  }
+  if (s.stopped) {
+    return stopped_exit(s, db);
+  }
   const std::string split = spec.shards > 1
                                 ? ", shard " + std::to_string(spec.shard + 1) + "/" +
                                       std::to_string(spec.shards) + ": " + std::to_string(s.jobs)

@@ -400,6 +400,36 @@ TEST(Cli, ReachMapBuildsInspectsChecksAndAnswersPlace) {
   EXPECT_THAT(nothing.err, HasSubstr("--robot URDF"));
 }
 
+// SIGTERM (a scheduler's time limit) stops a sweep cleanly: what finished is committed, the exit
+// is 143 with a message saying so, and a rerun completes it as an uninterrupted run
+TEST(Cli, SweepStoppedBySigtermCommitsWhatRanAndResumes) {
+  const std::string args =
+      "sweep --objects gen:cube gen:mug gen:box --envs gen:table gen:shelf --clicks grid:0.1 "
+      "--no-clearance --batch 4 --threads 2 --db ";
+  const std::string whole = (test::temp_dir() / "whole.db").string();
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(plinth(args + whole).code, 0);
+  const double duration =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string stopped = (test::temp_dir() / "stopped.db").string();
+  char limit[32];
+  std::snprintf(limit, sizeof limit, "%.2f", 0.6 * duration);
+  const CliRun r =
+      plinth(args + stopped, "timeout --preserve-status -s TERM " + std::string(limit) + " ");
+  if (r.code != 0) {
+    ASSERT_EQ(r.code, 143) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("stopped by a signal"));
+    EXPECT_THAT(r.err, HasSubstr("rerun the same command to resume"));
+    // every job it says it ran is in the store, and no more
+    const auto rows = store_rows(stopped);
+    EXPECT_THAT(r.err, HasSubstr(std::to_string(rows.size()) + " jobs of this run committed"));
+    EXPECT_LT(rows.size(), store_rows(whole).size());
+  }
+  const CliRun resumed = plinth(args + stopped);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(store_rows(stopped), store_rows(whole));
+}
+
 // a sweep killed with SIGKILL at pseudo-random moments, rerun each time, ends with the store
 // of an uninterrupted run: every job once, nothing lost
 TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
