@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -1115,20 +1116,49 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
       ++result.rejected[size_t(outcome.rejected_by)];
     }
   };
+  // (with a time limit: checked before each candidate, the query thrown out once past it)
+  const auto deadline =
+      start +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(options.time_limit_s > 0 ? options.time_limit_s : 0.0));
+  std::atomic<int64_t> tested{0};
+  std::atomic<bool> late{false};
+  const auto past_limit = [&] {
+    if (options.time_limit_s > 0 && std::chrono::steady_clock::now() > deadline) {
+      late.store(true);
+    }
+    return late.load();
+  };
+  const auto timed_out = [&] {
+    return QueryTimeout("timed out: the query ran past its " + format_number(options.time_limit_s) +
+                        " s limit after " + std::to_string(tested.load()) + " of " +
+                        std::to_string(candidates.size()) + " candidates");
+  };
   if (options.all) {
     std::vector<Outcome> outcomes(candidates.size());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, candidates.size(), 16),
                       [&](const tbb::blocked_range<size_t>& range) {
                         for (size_t k = range.begin(); k != range.end(); ++k) {
+                          if (past_limit()) {
+                            return;
+                          }
                           outcomes[k] = outcome_of(candidates[k]);
+                          ++tested;
                         }
                       });
+    if (late.load()) {
+      throw timed_out();
+    }
     for (const Outcome& outcome : outcomes) {
       gather(outcome);
     }
   } else {
     for (const Candidate& c : candidates) {
+      if (past_limit()) {
+        throw timed_out();
+      }
       const Outcome outcome = outcome_of(c);
+      ++tested;
       gather(outcome);
       if (outcome.feasible) {
         break;

@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -195,6 +196,10 @@ struct PlacementOptions {
   /// surface near the common plane by the margin a rest needs (PlacementModel::slab_hull): the
   /// same placements, found sooner. Off only to check that it changes no answer.
   bool stability_bound = true;
+  /// When > 0: the query stops once it has run this long, seconds, throwing QueryTimeout (a
+  /// sweep records the job as timed out); checked between candidates. Not a search setting: a
+  /// sweep's fingerprint leaves it out.
+  double time_limit_s = 0;
   /// The robot that must reach each placement (after stability, before collision); unset: no
   /// reach test.
   std::optional<ReachOptions> reach;
@@ -243,6 +248,12 @@ struct PlacementResult {
   ReachCounts reach;                                ///< with a robot: which answered the reach test
   std::string note;   ///< why there is no placement, when there is none
   double time_s = 0;  ///< the query's wall time
+};
+
+/// A query that ran past PlacementOptions::time_limit_s.
+class QueryTimeout : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Find where `object` can be set down on `env` near the click p_WClick (the paper's Section V).

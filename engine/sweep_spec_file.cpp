@@ -378,7 +378,10 @@ void read_placement(const SpecReader& r, const YAML::Node& node, PlacementOption
   r.keys(node, "placement",
          {"yaw_steps", "all", "clearance", "full_support", "gravity", "min_margin", "min_tip_angle",
           "friction", "lift_margin", "click_radius", "click_tolerance", "inclusion_tolerance",
-          "contacts"});
+          "contacts", "time_limit"});
+  if (node["time_limit"]) {
+    o.time_limit_s = r.positive(node["time_limit"], "placement.time_limit");
+  }
   if (node["yaw_steps"]) {
     o.yaw_steps = int(r.whole(node["yaw_steps"], "placement.yaw_steps", 1, 360));
   }

@@ -588,6 +588,11 @@ int main(int argc, char** argv) {
                         "output.db)");
   sweep_cmd->add_option("--threads", sweep_threads, "Worker threads (default: every core)")
       ->check(CLI::Range(1, 1024));
+  sweep_cmd
+      ->add_option("--job-time-limit", sweep.place.time_limit_s,
+                   "Stop a job that runs longer than this, seconds, and record it as timed out "
+                   "(default: no limit)")
+      ->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--batch", sweep.batch, "Jobs per committed transaction")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();

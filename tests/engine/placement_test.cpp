@@ -106,6 +106,29 @@ TEST(Placement, ClickOnlyTriesOnlyThePosesAtTheClick) {
   EXPECT_EQ(place(*cube, *table, over_edge, options).placements.size(), 24u);
 }
 
+TEST(Placement, AQueryPastItsTimeLimitThrowsSayingHowFarItGot) {
+  const auto mug = prepare("gen:mug");
+  const auto shelf = prepare("gen:shelf");
+  PlacementOptions options;
+  for (const bool all : {false, true}) {
+    options.all = all;
+    options.time_limit_s = 1e-9;
+    try {
+      place(*mug, *shelf, {0.1, 0.15, 0.42}, options);
+      FAIL() << "no timeout";
+    } catch (const QueryTimeout& e) {
+      EXPECT_NE(std::string(e.what()).find("timed out"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("candidates"), std::string::npos) << e.what();
+    }
+    // a limit it keeps within changes nothing
+    options.time_limit_s = 60;
+    PlacementOptions unlimited = options;
+    unlimited.time_limit_s = 0;
+    EXPECT_EQ(place(*mug, *shelf, {0.1, 0.15, 0.42}, options).placements.size(),
+              place(*mug, *shelf, {0.1, 0.15, 0.42}, unlimited).placements.size());
+  }
+}
+
 TEST(Placement, BoxOverAHoleLargerThanItsFootHasNothingUnderIt) {
   const auto box = prepare("gen:box:x=0.06,y=0.06,z=0.04");
   const auto plate = prepare("gen:plate_with_hole");  // hole 0.1 at the centre

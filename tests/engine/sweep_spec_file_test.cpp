@@ -83,6 +83,7 @@ placement:
   min_margin: 0.002
   friction: 0.5
   lift_margin: 0.002
+  time_limit: 2.5
   click_radius: 0.05
   click_tolerance: 0.03
   inclusion_tolerance: 0
@@ -118,6 +119,7 @@ output: {jsonl: out/jobs.jsonl}
   EXPECT_EQ(spec.place.min_margin, 0.002);
   EXPECT_EQ(spec.place.friction, 0.5);
   EXPECT_EQ(spec.place.lift_margin, 0.002);
+  EXPECT_EQ(spec.place.time_limit_s, 2.5);
   EXPECT_EQ(spec.place.click_radius, 0.05);
   EXPECT_EQ(spec.place.click_tolerance, 0.03);
   EXPECT_EQ(spec.place.inclusion_tolerance, 0);
@@ -142,6 +144,7 @@ TEST(SweepSpecFile, UnknownKeysAndBadValuesNameTheKey) {
       {minimal + "placement: {gravity: [0, 0, 0]}\n", "placement.gravity: must not be zero"},
       {minimal + "placement: {friction: -1}\n", "placement.friction: must be a number from 0"},
       {minimal + "placement: {inclusion_tolerance: 2}\n", "placement.inclusion_tolerance"},
+      {minimal + "placement: {time_limit: 0}\n", "placement.time_limit: must be a positive"},
       {minimal + "clicks: grid:x\n", "clicks: clicks: the grid spacing 'x' is not a number"},
       {minimal + "clicks: {grid: 0.1, random: 3}\n", "clicks: give one of grid, random"},
       {minimal + "clicks: {random: 3, region: {min: [0,0,0], max: [1,1,1]}}\n",

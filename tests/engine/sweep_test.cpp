@@ -224,6 +224,24 @@ TEST(Sweep, APreparedModelIsUsedAsItIs) {
   EXPECT_GE(table.use_count(), 2);  // the spec's copy and ours
 }
 
+TEST(Sweep, AJobPastTheTimeLimitIsARowSayingItTimedOutAndIsNotRunAgain) {
+  SweepSpec spec = small_sweep();
+  spec.place.time_limit_s = 1e-9;
+  const fs::path db = test::temp_dir() / "limited.db";
+  const SweepSummary s = run_into(spec, db);
+  // every job that ran timed out (the missing object's failed before), each a row saying so
+  EXPECT_EQ(s.failed, s.jobs);
+  int64_t timed_out = 0;
+  for (const nlohmann::json& row : rows_without_times(db, "jobs")) {
+    timed_out += row["error"].get<std::string>().rfind("timed out", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(timed_out, s.jobs - s.jobs / 3);
+  // the limit is no part of the sweep: a rerun with another resumes the store, running nothing
+  spec.place.time_limit_s = 0;
+  const SweepSummary again = run_into(spec, db);
+  EXPECT_EQ(again.ran, 0);
+}
+
 TEST(Sweep, AStoreOfAnotherSweepIsAnErrorNamingIt) {
   const fs::path db = test::temp_dir() / "other.db";
   run_into(small_sweep(), db);
