@@ -174,6 +174,23 @@ Model build_model(Soup soup, const std::string& source, const LoadOptions& optio
     throw std::invalid_argument("longest side must be a positive number of metres");
   }
 
+  // the caps on its size, before anything is made of it
+  int64_t vertices = 0, triangles = 0;
+  for (const SoupPart& part : soup.parts) {
+    vertices += int64_t(part.V.rows());
+    triangles += int64_t(part.poly_indices.size()) - 2 * int64_t(part.num_faces());
+  }
+  if (vertices > options.max_vertices) {
+    throw InputError(source, "has " + std::to_string(vertices) +
+                                 " vertices, more than the limit of " +
+                                 std::to_string(options.max_vertices) + " (--max-vertices)");
+  }
+  if (triangles > options.max_triangles) {
+    throw InputError(source, "has " + std::to_string(triangles) +
+                                 " triangles, more than the limit of " +
+                                 std::to_string(options.max_triangles) + " (--max-triangles)");
+  }
+
   // scale factor: given, or fitting the longest side of the bounding box
   Eigen::Vector3d lo, hi;
   Eigen::Vector3d all_lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());

@@ -36,6 +36,10 @@ struct LoadOptions {
   bool strict = false;
   /// Thresholds for organized point clouds.
   GridTriangulationOptions grid;
+  /// A model with more triangles (its polygons' once split) or vertices than these is an error
+  /// naming the file, before any repair (files are capped at 4 GiB before they are read).
+  int64_t max_triangles = 50'000'000;
+  int64_t max_vertices = 50'000'000;
 };
 
 /// Default weld tolerance relative to the bounding-box diagonal.

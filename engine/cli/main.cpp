@@ -73,6 +73,14 @@ void add_load_options(CLI::App* cmd, plinth::LoadOptions& o, bool with_scale = t
   cmd->add_flag("--strict", o.strict,
                 "A face that lists a vertex twice is an error (by default it is dropped and "
                 "counted)");
+  cmd->add_option("--max-triangles", o.max_triangles,
+                  "A model with more triangles is an error, before repair")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-vertices", o.max_vertices,
+                  "A model with more vertices is an error, before repair")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--max-edge", o.grid.max_edge,
                   "Point clouds: drop grid triangles with an edge longer than this, metres")
       ->check(CLI::PositiveNumber)

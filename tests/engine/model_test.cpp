@@ -75,6 +75,31 @@ TEST(LoadModel, ASceneOfPosedPartsIsOneModel) {
   EXPECT_THROW(load_scene({{cube, {}, -1.0}}, "s"), InputError);
 }
 
+TEST(LoadModel, AModelPastTheSizeCapsIsAnErrorNamingIt) {
+  LoadOptions o;
+  o.max_triangles = 100;  // the generated mug has 604
+  try {
+    load_model("gen:mug", o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "gen:mug");
+    EXPECT_NE(e.problem().find("604 triangles, more than the limit of 100"), std::string::npos)
+        << e.problem();
+  }
+  o.max_triangles = 604;  // at the cap: loads
+  EXPECT_EQ(load_model("gen:mug", o).stats.triangles, 604);
+  o.max_vertices = 10;
+  EXPECT_THROW(load_model("gen:mug", o), InputError);
+  // a quad counts as two triangles
+  const std::string quad =
+      test::write_file("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  LoadOptions one;
+  one.max_triangles = 1;
+  EXPECT_THROW(load_model(quad, one), InputError);
+  one.max_triangles = 2;
+  EXPECT_EQ(load_model(quad, one).stats.triangles, 2);
+}
+
 TEST(LoadModel, ScaleAndLongestSide) {
   const std::string path = test::write_file("cube.off", kCubeOff);
   LoadOptions o;
