@@ -400,17 +400,25 @@ TEST(Cli, ReachMapBuildsInspectsChecksAndAnswersPlace) {
   EXPECT_THAT(nothing.err, HasSubstr("--robot URDF"));
 }
 
+// the sweep the interruption tests stop and resume (a few seconds), its store's path to follow
+constexpr char kInterruptedSweep[] =
+    "sweep --objects gen:cube gen:mug gen:box --envs gen:table gen:shelf --clicks grid:0.1 "
+    "--no-clearance --batch 4 --threads 2 --db ";
+
+// run kInterruptedSweep uninterrupted into `db`; returns its wall time, seconds
+double uninterrupted_sweep(const std::string& db) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliRun r = plinth(kInterruptedSweep + db);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // SIGTERM (a scheduler's time limit) stops a sweep cleanly: what finished is committed, the exit
 // is 143 with a message saying so, and a rerun completes it as an uninterrupted run
 TEST(Cli, SweepStoppedBySigtermCommitsWhatRanAndResumes) {
-  const std::string args =
-      "sweep --objects gen:cube gen:mug gen:box --envs gen:table gen:shelf --clicks grid:0.1 "
-      "--no-clearance --batch 4 --threads 2 --db ";
+  const std::string args = kInterruptedSweep;
   const std::string whole = (test::temp_dir() / "whole.db").string();
-  const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(plinth(args + whole).code, 0);
-  const double duration =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double duration = uninterrupted_sweep(whole);
   const std::string stopped = (test::temp_dir() / "stopped.db").string();
   char limit[32];
   std::snprintf(limit, sizeof limit, "%.2f", 0.6 * duration);
@@ -433,15 +441,9 @@ TEST(Cli, SweepStoppedBySigtermCommitsWhatRanAndResumes) {
 // a sweep killed with SIGKILL at pseudo-random moments, rerun each time, ends with the store
 // of an uninterrupted run: every job once, nothing lost
 TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
-  const std::string args =
-      "sweep --objects gen:cube gen:mug gen:box --envs gen:table gen:shelf --clicks grid:0.1 "
-      "--no-clearance --batch 4 --threads 2 --db ";
+  const std::string args = kInterruptedSweep;
   const std::string whole = (test::temp_dir() / "whole.db").string();
-  const auto t0 = std::chrono::steady_clock::now();
-  const CliRun uninterrupted = plinth(args + whole);
-  const double duration =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.err;
+  const double duration = uninterrupted_sweep(whole);
   const std::string killed = (test::temp_dir() / "killed.db").string();
   uint64_t state = 12345;
   int kills = 0, code = -1;
