@@ -71,6 +71,7 @@ TEST(Cli, MalformedFilesExitTwoNamingTheFile) {
   std::ifstream manifest(dir + "expected.tsv");
   ASSERT_TRUE(manifest) << "missing " << dir << "expected.tsv";
   int cases = 0;
+  std::set<std::string> files;
   for (std::string line; std::getline(manifest, line);) {
     if (line.empty() || line[0] == '#') {
       continue;
@@ -87,8 +88,15 @@ TEST(Cli, MalformedFilesExitTwoNamingTheFile) {
     EXPECT_THAT(r.err, HasSubstr(message));
     EXPECT_TRUE(r.out.empty()) << "no half-written output: " << r.out;
     ++cases;
+    files.insert(file);
   }
-  EXPECT_GE(cases, 25);
+  // and every file of the folder is a case: at least 30 faults, each in a file of its own
+  EXPECT_GE(files.size(), 30u);
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == "expected.tsv" || files.count(name)) << name << " has no case";
+  }
+  EXPECT_GE(cases, 31);
 }
 
 TEST(Cli, InfoJsonDescribesTheModel) {
