@@ -63,7 +63,12 @@ void BM_Place(benchmark::State& state, bool all, bool clearance) {
   state.counters["tested"] = double(r.evaluated);
   state.counters["placements"] = double(r.placements.size());
   state.counters["rays"] = double(r.rays);
-  state.counters["rays"] = double(r.rays);
+  // the rates: candidates tested and their rays, per second
+  state.SetItemsProcessed(state.iterations() * r.evaluated);
+  state.counters["candidates_per_s"] =
+      benchmark::Counter(double(state.iterations() * r.evaluated), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(double(state.iterations() * r.rays), benchmark::Counter::kIsRate);
 }
 
 // the inclusion rays of every candidate at the click: each object contact cluster's samples,
