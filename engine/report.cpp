@@ -148,9 +148,9 @@ std::string model_name(const std::vector<const ModelRow*>& list, int32_t id) {
 // a report being written: what the store holds, the pictures made of it, and the page's sections
 class ReportWriter {
  public:
-  ReportWriter(const std::filesystem::path& db, const std::filesystem::path& out,
-               const ReportOptions& options)
-      : db(db), out(out), options(options) {}
+  ReportWriter(const std::filesystem::path& db_path, const std::filesystem::path& out_dir,
+               const ReportOptions& report_options)
+      : db(db_path), out(out_dir), options(report_options) {}
 
   // read the store, make the pictures, write the page last
   ReportSummary write() {
