@@ -45,18 +45,13 @@ struct Stage {
 std::filesystem::path fresh_store(const char* name) {
   const std::filesystem::path db =
       std::filesystem::temp_directory_path() / (std::string("plinth_gate_") + name + ".db");
-  for (const char* suffix : {"", "-wal", "-shm"}) {
-    std::filesystem::remove(db.string() + suffix);
-  }
+  remove_store(db);
   return db;
 }
 
 const std::vector<Stage>& stages() {
   static const std::vector<Stage> list = {
-      {"load",
-       [] {
-         return [] { load_model("gen:mug:segments=96"); };
-       }},
+      {"load", [] { return [] { load_model("gen:mug:segments=96"); }; }},
       {"adjacency",
        [] {
          auto m = std::make_shared<Model>(load_model("gen:mug:segments=192"));

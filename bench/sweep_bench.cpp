@@ -42,9 +42,7 @@ void BM_Sweep(benchmark::State& state) {
   int64_t jobs = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    for (const char* suffix : {"", "-wal", "-shm"}) {
-      std::filesystem::remove(db.string() + suffix);
-    }
+    remove_store(db);
     state.ResumeTiming();
     ResultStore store(db);
     jobs += run_sweep(spec, store).ran;

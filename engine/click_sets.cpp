@@ -158,6 +158,16 @@ ClickSet click_set_from_json(const nlohmann::json& j) {
   }
 }
 
+GravityFrame gravity_frame(const Eigen::Vector3d& gravity_W) {
+  GravityFrame f;
+  f.up = -gravity_W.normalized();
+  const Eigen::Vector3d a =
+      std::abs(f.up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  f.e1 = (a - a.dot(f.up) * f.up).normalized();
+  f.e2 = f.up.cross(f.e1);
+  return f;
+}
+
 std::vector<Eigen::Vector3d> clicks_for(const PlacementModel& env, const ClickSet& set,
                                         const Eigen::Vector3d& gravity_W, int env_index) {
   const Mesh& mesh = env.model().mesh;
@@ -169,10 +179,8 @@ std::vector<Eigen::Vector3d> clicks_for(const PlacementModel& env, const ClickSe
                          set.seed + 0x9e3779b97f4a7c15ull * uint64_t(env_index));
   }
   // the grid's frame: up against gravity, two axes across it
-  const Eigen::Vector3d up = -gravity_W.normalized();
-  const Eigen::Vector3d a =
-      (std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
-  const Eigen::Vector3d e1 = (a - a.dot(up) * up).normalized(), e2 = up.cross(e1);
+  const GravityFrame frame = gravity_frame(gravity_W);
+  const Eigen::Vector3d &e1 = frame.e1, &e2 = frame.e2, &up = frame.up;
   // the box's extent in that frame
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {

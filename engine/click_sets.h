@@ -44,6 +44,13 @@ nlohmann::json click_set_json(const ClickSet& set);
 /// The click set click_set_json described; throws std::invalid_argument when malformed.
 ClickSet click_set_from_json(const nlohmann::json& j);
 
+/// The frame a view from above and a grid of clicks share: up against gravity, e1 and e2 across
+/// it (e1 along x unless up is nearly x, then along y; e2 = up x e1).
+struct GravityFrame {
+  Eigen::Vector3d e1, e2, up;
+};
+GravityFrame gravity_frame(const Eigen::Vector3d& gravity_W);
+
 /// The clicks of `set` on `env`, in a fixed order. grid: the grid lines of `spacing` across the
 /// environment's box seen along gravity (clipped to the region; cells centred on the box), each
 /// line's ray down through the whole box, a click on every face it crosses that faces up within

@@ -23,15 +23,6 @@ constexpr double kLevelMinArea = 0.01;  // a supporting level holds at least thi
 constexpr double kLevelSlope = 30.0 * 3.14159265358979323846 / 180.0;
 constexpr int kMaxPassedFaces = 64;  // faces a view ray passes through before giving up
 
-// the view's frame: up against gravity, two axes across it (as a grid of clicks has them)
-void view_axes(const Eigen::Vector3d& gravity_W, TopView& view) {
-  view.up_W = -gravity_W.normalized();
-  const Eigen::Vector3d a =
-      std::abs(view.up_W.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  view.e1_W = (a - a.dot(view.up_W) * view.up_W).normalized();
-  view.e2_W = view.up_W.cross(view.e1_W);
-}
-
 // a temporary store's path, removed with its WAL files when the scope ends
 struct TemporaryStore {
   std::filesystem::path path;
@@ -41,12 +32,7 @@ struct TemporaryStore {
         std::filesystem::temp_directory_path() /
         ("plinth-heatmap-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".db");
   }
-  ~TemporaryStore() {
-    std::error_code ec;
-    for (const char* suffix : {"", "-wal", "-shm"}) {
-      std::filesystem::remove(path.string() + suffix, ec);
-    }
-  }
+  ~TemporaryStore() { remove_store(path); }
   TemporaryStore(const TemporaryStore&) = delete;
   TemporaryStore& operator=(const TemporaryStore&) = delete;
 };
@@ -136,8 +122,12 @@ TopView top_view(const PlacementModel& env, const Eigen::Vector3d& gravity_W,
   if (!(gravity_W.norm() > 0) || !gravity_W.allFinite()) {
     throw std::invalid_argument("gravity must be a non-zero, finite vector");
   }
+  // the frame a grid of clicks has: up against gravity, two axes across it
   TopView view;
-  view_axes(gravity_W, view);
+  const GravityFrame frame = gravity_frame(gravity_W);
+  view.e1_W = frame.e1;
+  view.e2_W = frame.e2;
+  view.up_W = frame.up;
   // the extent across gravity, and the top
   const MatX3d& V = env.model().mesh.V;
   double top = -std::numeric_limits<double>::infinity();

@@ -130,15 +130,6 @@ std::string page_tail() {
   return std::string("<script>\n") + kReportJs + "</script>\n</body>\n</html>\n";
 }
 
-// a model of the sweep loaded again as the store's description says
-std::shared_ptr<const PlacementModel> reload(const SweepModel& m,
-                                             const std::filesystem::path& cache_dir) {
-  if (!m.parts.empty()) {
-    return prepare_placement_model(load_scene(m.parts, m.source, m.load), cache_dir);
-  }
-  return load_placement_model(m.source, m.load, cache_dir);
-}
-
 // a model's source by id, or "#id" when the store has no row of it
 std::string model_name(const std::vector<const ModelRow*>& list, int32_t id) {
   return size_t(id) < list.size() && list[size_t(id)] ? list[size_t(id)]->source
@@ -321,7 +312,7 @@ void ReportWriter::load_models() {
     const auto [is_env, id] = wanted[k];
     const SweepModel& spec = is_env ? env_specs[size_t(id)] : object_specs[size_t(id)];
     try {
-      (is_env ? env_models : object_models)[size_t(id)] = reload(spec, options.cache_dir);
+      (is_env ? env_models : object_models)[size_t(id)] = load_sweep_model(spec, options.cache_dir);
     } catch (const std::exception& e) {
       (is_env ? env_errors : object_errors)[size_t(id)] = e.what();
     }

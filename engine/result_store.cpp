@@ -342,6 +342,13 @@ void ResultStore::put_value(const std::string& key, const std::string& text) {
   }
 }
 
+void remove_store(const std::filesystem::path& path) {
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm"}) {
+    std::filesystem::remove(path.string() + suffix, ec);
+  }
+}
+
 MergeSummary merge_stores(const std::filesystem::path& output,
                           const std::vector<std::filesystem::path>& inputs) {
   MergeSummary summary;

@@ -91,6 +91,10 @@ class ResultStore {
   sqlite3* db_ = nullptr;
 };
 
+/// Delete the store at `path` and its WAL files (a fresh store for a sweep run again from
+/// nothing); a store that is not there is no error.
+void remove_store(const std::filesystem::path& path);
+
 /// Join the stores `inputs` (shards of one sweep) into the store at `output` (created, or one
 /// of the same sweep): every job and model row once. Throws InputError naming the first store
 /// of another sweep. Returns the sweep's job count and the rows the output then holds.

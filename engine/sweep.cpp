@@ -266,6 +266,17 @@ SweepModel sweep_model_from_json(const nlohmann::json& j) {
   }
 }
 
+std::shared_ptr<const PlacementModel> load_sweep_model(const SweepModel& model,
+                                                       const std::filesystem::path& cache_dir) {
+  if (model.prepared) {
+    return model.prepared;
+  }
+  if (!model.parts.empty()) {
+    return prepare_placement_model(load_scene(model.parts, model.source, model.load), cache_dir);
+  }
+  return load_placement_model(model.source, model.load, cache_dir);
+}
+
 std::vector<SweepModel> sweep_models(const std::vector<std::string>& sources,
                                      const LoadOptions& load) {
   std::vector<SweepModel> out;
@@ -339,14 +350,7 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
     const auto t0 = std::chrono::steady_clock::now();
     try {
       row.model_class = source.parts.empty() ? psb_class(source.source) : "";
-      if (source.prepared) {
-        models[i] = source.prepared;
-      } else if (source.parts.empty()) {
-        models[i] = load_placement_model(source.source, source.load, spec.cache_dir);
-      } else {
-        models[i] = prepare_placement_model(load_scene(source.parts, source.source, source.load),
-                                            spec.cache_dir);
-      }
+      models[i] = load_sweep_model(source, spec.cache_dir);
       const PlacementModel& m = *models[i];
       row.triangles = m.model().mesh.F.rows();
       row.clusters = int64_t(m.clusters().clusters.size());

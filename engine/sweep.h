@@ -48,6 +48,11 @@ nlohmann::json sweep_model_json(const SweepModel& model);
 /// malformed.
 SweepModel sweep_model_from_json(const nlohmann::json& j);
 
+/// A sweep model loaded, clustered (cached in cache_dir when given) and prepared: `prepared` when
+/// set, else its scene of parts or its source. Throws as load_placement_model does.
+std::shared_ptr<const PlacementModel> load_sweep_model(const SweepModel& model,
+                                                       const std::filesystem::path& cache_dir);
+
 /// The sweep models of `sources`, each with the load options `load`.
 std::vector<SweepModel> sweep_models(const std::vector<std::string>& sources,
                                      const LoadOptions& load = {});

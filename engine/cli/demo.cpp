@@ -96,9 +96,7 @@ bool showcase(const std::optional<std::filesystem::path>& datasets,
       throw InputError(dir.string(), "cannot make the demo's folder: " + ec.message());
     }
     const std::filesystem::path db = dir / "sweep.db";
-    for (const char* suffix : {"", "-wal", "-shm"}) {
-      std::filesystem::remove(db.string() + suffix, ec);
-    }
+    remove_store(db);
     // generated objects (and two YCB scans) on three generated environments, a grid of clicks
     SweepSpec spec;
     spec.objects = sweep_models({"gen:cube:side=0.06", "gen:mug", "gen:l_shape"});
