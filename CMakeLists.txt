@@ -82,6 +82,23 @@ add_library(plinth_warnings INTERFACE)
 target_compile_options(plinth_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wno-unused-parameter)
 
+# sanitizer and fuzzing builds (make sanitize, make tsan, make fuzz; each in its own build folder):
+# every target of the project is instrumented, the system libraries are not
+set(PLINTH_SANITIZE "" CACHE STRING
+    "Sanitizers to instrument with, as -fsanitize= takes them (address,undefined or thread)")
+option(PLINTH_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+if(PLINTH_SANITIZE)
+  add_compile_options(-fsanitize=${PLINTH_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${PLINTH_SANITIZE})
+endif()
+if(PLINTH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PLINTH_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 enable_testing()
 add_subdirectory(kernels)
 add_subdirectory(engine)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/cluster_cache.h"
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -9,12 +10,6 @@
 
 namespace plinth {
 namespace {
-
-// the per-face labellings on disk
-constexpr CacheEntryKind kClusterEntry = {
-    {'P', 'L', 'N', 'T', 'C', 'L', 'U', '2'}, kPlanarClustersVersion, "plc"};
-constexpr CacheEntryKind kPieceEntry = {
-    {'P', 'L', 'N', 'T', 'C', 'V', 'X', '2'}, kConvexDecompositionVersion, "pld"};
 
 // the hash of a mesh's positions and indices and a version
 Fnv mesh_hash(const Mesh& mesh, uint32_t version) {
@@ -35,19 +30,29 @@ struct FaceLabels {
 };
 
 // a labelling from an entry's payload (the count, then a label per face); nullopt when it is
-// not one of `faces` labels within range
-std::optional<FaceLabels> parse_labels(const std::string& payload, int64_t faces) {
+// not one of `faces` labels within range, or counts more labels than faces, or (`by_first_face`)
+// is not numbered in the order of each label's first face, as planar_clusters numbers them
+std::optional<FaceLabels> parse_labels(const std::string& payload, int64_t faces,
+                                       bool by_first_face) {
   if (payload.size() != 4 + size_t(faces) * 4) {
     return std::nullopt;
   }
   FaceLabels labels;
   std::memcpy(&labels.count, payload.data(), 4);
+  if (labels.count < 0 || labels.count > faces) {
+    return std::nullopt;
+  }
   labels.label.resize(size_t(faces));
   std::memcpy(labels.label.data(), payload.data() + 4, size_t(faces) * 4);
+  int32_t next = 0;
   for (int32_t id : labels.label) {
-    if (id < 0 || id >= labels.count) {
+    if (id < 0 || id >= labels.count || (by_first_face && id > next)) {
       return std::nullopt;
     }
+    next = std::max(next, id + 1);
+  }
+  if (by_first_face && next != labels.count) {
+    return std::nullopt;
   }
   return labels;
 }
@@ -55,10 +60,12 @@ std::optional<FaceLabels> parse_labels(const std::string& payload, int64_t faces
 // the labelling under `key` from `dir` when intact there, else compute() stored there
 template <typename Compute>
 FaceLabels cached_labels(const CacheEntryKind& kind, uint64_t key, int64_t faces,
-                         const std::filesystem::path& dir, CacheResult& result, Compute&& compute) {
+                         bool by_first_face, const std::filesystem::path& dir, CacheResult& result,
+                         Compute&& compute) {
   return cached_entry(
       kind, key, dir, result,
-      [&](const std::string& payload) { return parse_labels(payload, faces); }, compute,
+      [&](const std::string& payload) { return parse_labels(payload, faces, by_first_face); },
+      compute,
       [](const FaceLabels& labels) {
         std::string payload(reinterpret_cast<const char*>(&labels.count), 4);
         payload.append(reinterpret_cast<const char*>(labels.label.data()), labels.label.size() * 4);
@@ -78,11 +85,12 @@ uint64_t planar_clusters_key(const Mesh& mesh, const PlanarClusterOptions& optio
 PlanarClusters cached_planar_clusters(const Mesh& mesh, const FaceAdjacency& adjacency,
                                       const PlanarClusterOptions& options,
                                       const std::filesystem::path& dir, CacheResult& result) {
-  FaceLabels labels = cached_labels(
-      kClusterEntry, planar_clusters_key(mesh, options), mesh.F.rows(), dir, result, [&] {
-        PlanarClusters pc = planar_clusters(mesh.V, mesh.F, adjacency, options);
-        return FaceLabels{std::move(pc.face_cluster), pc.num_clusters};
-      });
+  FaceLabels labels =
+      cached_labels(kPlanarClustersEntry, planar_clusters_key(mesh, options), mesh.F.rows(), true,
+                    dir, result, [&] {
+                      PlanarClusters pc = planar_clusters(mesh.V, mesh.F, adjacency, options);
+                      return FaceLabels{std::move(pc.face_cluster), pc.num_clusters};
+                    });
   PlanarClusters pc;
   pc.face_cluster = std::move(labels.label);
   pc.num_clusters = labels.count;
@@ -101,11 +109,12 @@ ConvexDecomposition cached_convex_decomposition(const Mesh& mesh, const FaceComp
                                                 const ConvexDecompositionOptions& options,
                                                 const std::filesystem::path& dir,
                                                 CacheResult& result) {
-  FaceLabels labels = cached_labels(
-      kPieceEntry, convex_decomposition_key(mesh, options), mesh.F.rows(), dir, result, [&] {
-        ConvexDecomposition d = convex_decomposition(mesh.V, mesh.F, components, options);
-        return FaceLabels{std::move(d.face_piece), d.num_pieces};
-      });
+  FaceLabels labels = cached_labels(kConvexPiecesEntry, convex_decomposition_key(mesh, options),
+                                    mesh.F.rows(), false, dir, result, [&] {
+                                      ConvexDecomposition d =
+                                          convex_decomposition(mesh.V, mesh.F, components, options);
+                                      return FaceLabels{std::move(d.face_piece), d.num_pieces};
+                                    });
   ConvexDecomposition d;
   d.face_piece = std::move(labels.label);
   d.num_pieces = labels.count;

@@ -23,6 +23,13 @@ inline constexpr uint32_t kPlanarClustersVersion = 2;  // 2: parallel parts
 /// Bump when convex_decomposition can give other pieces for the same input.
 inline constexpr uint32_t kConvexDecompositionVersion = 1;
 
+/// The cache's entries of per-face labels (a count, then a label per face): planar clusters
+/// (`<key>.plc`) and convex pieces (`<key>.pld`).
+inline constexpr CacheEntryKind kPlanarClustersEntry = {
+    {'P', 'L', 'N', 'T', 'C', 'L', 'U', '2'}, kPlanarClustersVersion, "plc"};
+inline constexpr CacheEntryKind kConvexPiecesEntry = {
+    {'P', 'L', 'N', 'T', 'C', 'V', 'X', '2'}, kConvexDecompositionVersion, "pld"};
+
 /// The cache key of a mesh and the clustering thresholds: a 64-bit hash of the repaired mesh's
 /// positions and indices, the thresholds and kPlanarClustersVersion.
 uint64_t planar_clusters_key(const Mesh& mesh, const PlanarClusterOptions& options);

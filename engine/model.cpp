@@ -29,12 +29,18 @@ Soup read_folder(const std::string& folder) {
   static const std::vector<std::string> model_extensions = {".off",  ".ply", ".obj", ".stl", ".glb",
                                                             ".gltf", ".dae", ".fbx", ".3ds"};
   std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    const std::string ext = lower_extension(entry.path().string());
-    if (entry.is_regular_file() && std::find(model_extensions.begin(), model_extensions.end(),
-                                             ext) != model_extensions.end()) {
-      files.push_back(entry.path().string());
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string ext = lower_extension(it->path().string());
+    std::error_code type_ec;
+    if (it->is_regular_file(type_ec) && std::find(model_extensions.begin(), model_extensions.end(),
+                                                  ext) != model_extensions.end()) {
+      files.push_back(it->path().string());
     }
+  }
+  if (ec) {
+    throw InputError(folder, "cannot list the folder: " + ec.message());
   }
   std::sort(files.begin(), files.end());
   if (files.empty()) {

@@ -101,7 +101,8 @@ std::string psb_class(const std::string& source) {
       std::map<int, std::string> classes;
       for (const char* name : {"train.cla", "test.cla"}) {
         const std::filesystem::path cla = root / "classification" / "v1" / "base" / name;
-        if (std::filesystem::is_regular_file(cla)) {
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(cla, ec)) {
           classes.merge(read_psb_classes(cla));
         }
       }

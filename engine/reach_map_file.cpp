@@ -11,9 +11,6 @@
 namespace plinth {
 namespace {
 
-constexpr CacheEntryKind kReachMapEntry = {
-    {'P', 'L', 'N', 'T', 'R', 'M', 'P', '1'}, kReachMapVersion, "prm"};
-
 // fixed-size values appended to, and read back from, a payload
 struct Writer {
   std::string bytes;

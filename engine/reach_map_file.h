@@ -15,6 +15,10 @@ namespace plinth {
 /// Bump when build_reach_map can give another map for the same robot and options.
 inline constexpr uint32_t kReachMapVersion = 1;
 
+/// The cache's entries of reachability maps (`<key>.prm`).
+inline constexpr CacheEntryKind kReachMapEntry = {
+    {'P', 'L', 'N', 'T', 'R', 'M', 'P', '1'}, kReachMapVersion, "prm"};
+
 /// What a map is built for: a URDF, the chain's links, the map's options.
 struct ReachMapSource {
   std::string urdf;  ///< the URDF file's path

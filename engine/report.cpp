@@ -205,7 +205,8 @@ class ReportWriter {
 
 // the rows, the models and the description; the jobs by pair, their verdicts
 void ReportWriter::read_store() {
-  if (!std::filesystem::is_regular_file(db)) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(db, ec)) {
     throw InputError(db.string(), "no such result store");
   }
   const ResultStore store(db);

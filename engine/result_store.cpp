@@ -355,7 +355,8 @@ MergeSummary merge_stores(const std::filesystem::path& output,
   ResultStore out(output);
   for (const std::filesystem::path& in : inputs) {
     // the input's sweep: the output's (or, for a new output, the first input's)
-    if (!std::filesystem::is_regular_file(in)) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(in, ec)) {
       throw InputError(in.string(), "no such result store");
     }
     std::string fingerprint, jobs;
@@ -405,7 +406,8 @@ void export_store(const std::filesystem::path& path, const std::string& table, b
   if (table != "jobs" && table != "models") {
     throw std::invalid_argument("a store has the tables jobs and models, not " + table);
   }
-  if (!std::filesystem::is_regular_file(path)) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(path.string(), "no such result store");
   }
   sqlite3* db = nullptr;

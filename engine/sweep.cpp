@@ -34,7 +34,8 @@ std::vector<std::string> folder_models(const std::string& folder) {
   std::error_code ec;
   for (auto it = std::filesystem::recursive_directory_iterator(folder, ec);
        !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-    if (it->is_regular_file() && is_model_file(it->path())) {
+    std::error_code type_ec;
+    if (it->is_regular_file(type_ec) && is_model_file(it->path())) {
       found.push_back(it->path().string());
     }
   }
@@ -293,7 +294,8 @@ std::vector<std::string> expand_model_paths(const std::vector<std::string>& path
                                             bool folders_are_scenes) {
   std::vector<std::string> out;
   const auto add = [&](const std::string& p) {
-    if (!folders_are_scenes && std::filesystem::is_directory(p)) {
+    std::error_code ec;
+    if (!folders_are_scenes && std::filesystem::is_directory(p, ec)) {
       for (std::string& f : folder_models(p)) {
         out.push_back(std::move(f));
       }

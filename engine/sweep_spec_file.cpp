@@ -27,6 +27,10 @@ class SpecReader {
     throw InputError(name_, key + ": " + problem);
   }
 
+  [[noreturn]] void fail_file(const std::string& problem) const {
+    throw InputError(name_, problem);
+  }
+
   // a map whose keys are all among `allowed`, each once
   void keys(const YAML::Node& node, const std::string& key,
             const std::set<std::string>& allowed) const {
@@ -35,7 +39,10 @@ class SpecReader {
     }
     std::set<std::string> seen;
     for (const auto& entry : node) {
-      const std::string k = entry.first.as<std::string>();
+      if (!entry.first.IsScalar()) {
+        fail(key.empty() ? "the spec" : key, "has a key that is not a word (a list or a map)");
+      }
+      const std::string k = entry.first.Scalar();
       if (!seen.insert(k).second) {
         fail(join(key, k), "given twice");
       }
@@ -485,6 +492,11 @@ LoadOptions read_load(const SpecReader& r, const YAML::Node& node) {
 
 }  // namespace
 
+namespace {
+// the spec from its parsed YAML
+SweepSpecFile read_spec(const SpecReader& r, const YAML::Node& root);
+}  // namespace
+
 SweepSpecFile parse_sweep_spec(const std::string& yaml, const std::string& name,
                                const std::filesystem::path& folder) {
   const SpecReader r(name, folder);
@@ -495,6 +507,17 @@ SweepSpecFile parse_sweep_spec(const std::string& yaml, const std::string& name,
     throw InputError(name, "not valid YAML: line " + std::to_string(e.mark.line + 1) + ", column " +
                                std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
+  try {
+    return read_spec(r, root);
+  } catch (const YAML::Exception& e) {
+    // a shape the reader did not foresee still names the file and the place
+    throw InputError(name, "line " + std::to_string(e.mark.line + 1) + ", column " +
+                               std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+namespace {
+SweepSpecFile read_spec(const SpecReader& r, const YAML::Node& root) {
   r.keys(root, "",
          {"objects", "environments", "clicks", "robot", "placement", "load", "cache", "batch",
           "threads", "output"});
@@ -530,7 +553,7 @@ SweepSpecFile parse_sweep_spec(const std::string& yaml, const std::string& name,
     try {
       spec.place.reach = reach_options(robot, spec.cache_dir);
     } catch (const std::invalid_argument& e) {
-      throw InputError(name, e.what());
+      r.fail_file(e.what());
     }
   }
   for (const SweepModel& m : spec.objects) {
@@ -553,6 +576,7 @@ SweepSpecFile parse_sweep_spec(const std::string& yaml, const std::string& name,
   }
   return file;
 }
+}  // namespace
 
 SweepSpecFile read_sweep_spec(const std::filesystem::path& path) {
   const std::string bytes = read_file_bytes(path.string());

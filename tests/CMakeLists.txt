@@ -1,6 +1,7 @@
 # tests: GoogleTest, mirroring the source paths (tests/kernels/x_test.cpp tests kernels/x.cpp).
 # One binary; ctest runs each test on its own (gtest_discover_tests).
 include(GoogleTest)
+add_subdirectory(fuzz)
 add_executable(plinth_tests
   datasets/fetch_psb_test.cpp
   datasets/generated/generated_models_test.cpp
@@ -30,6 +31,7 @@ add_executable(plinth_tests
   engine/sweep_spec_file_test.cpp
   engine/sweep_test.cpp
   engine/validation_test.cpp
+  fuzz/fuzz_targets_test.cpp
   kernels/arm_chain_test.cpp
   kernels/arm_kinematics_test.cpp
   kernels/cluster_bounds_test.cpp
@@ -58,7 +60,7 @@ add_executable(plinth_tests
   kernels/polygon_triangulation_test.cpp
   kernels/weld_vertices_test.cpp
 )
-target_link_libraries(plinth_tests PRIVATE plinth_engine GTest::gmock_main TBB::tbb SQLite::SQLite3 ${OpenCV_LIBS}
+target_link_libraries(plinth_tests PRIVATE plinth_engine plinth_fuzz_targets GTest::gmock_main TBB::tbb SQLite::SQLite3 ${OpenCV_LIBS}
                       plinth_warnings)
 target_compile_definitions(plinth_tests PRIVATE
   PLINTH_BINARY="$<TARGET_FILE:plinth>"
@@ -66,7 +68,8 @@ target_compile_definitions(plinth_tests PRIVATE
   PLINTH_ROBOTS="${PROJECT_SOURCE_DIR}/datasets/robots"
   PLINTH_SWEEPS="${PROJECT_SOURCE_DIR}/datasets/sweeps"
   PLINTH_DATASETS_SOURCE="${PROJECT_SOURCE_DIR}/datasets"
-  PLINTH_README="${PROJECT_SOURCE_DIR}/README.md")
+  PLINTH_README="${PROJECT_SOURCE_DIR}/README.md"
+  PLINTH_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions")
 if(MPI_CXX_FOUND)
   target_compile_definitions(plinth_tests PRIVATE PLINTH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()

@@ -82,6 +82,45 @@ TEST(ClusterCache, CorruptOrTruncatedEntriesAreRebuilt) {
   EXPECT_EQ(fs::file_size(entry), size);
 }
 
+// (found by the cache_entry fuzzer: an intact entry counting more clusters than its faces use
+// left clusters without faces, and their parameters read past an empty list)
+TEST(ClusterCache, IntactEntriesWhoseLabelsDoNotAddUpAreRebuilt) {
+  const Model m = load_model("gen:table");
+  const fs::path dir = test::temp_dir() / "cache";
+  const ClusteredModel fresh = cluster_model(m.mesh, {}, dir);
+  const fs::path entry =
+      cache_entry_path(dir, kPlanarClustersEntry, planar_clusters_key(m.mesh, {}));
+  ASSERT_TRUE(fs::exists(entry));
+  const int32_t faces = int32_t(m.mesh.F.rows());
+  ASSERT_GT(fresh.planar_clusters, 2);
+  // each payload checksummed as intact: the count, then a label per face
+  const auto labels = [&](int32_t count, const std::vector<int32_t>& label) {
+    std::string payload(reinterpret_cast<const char*>(&count), 4);
+    payload.append(reinterpret_cast<const char*>(label.data()), label.size() * 4);
+    return payload;
+  };
+  const std::vector<int32_t> zeros(size_t(faces), 0);
+  std::vector<int32_t> skips(size_t(faces), 0);
+  skips.back() = 2;  // label 1 is never used
+  std::vector<int32_t> unordered(size_t(faces), 1);
+  unordered.back() = 0;  // label 1 before label 0
+  for (const std::string& payload :
+       {labels(faces + 1, zeros), labels(2, zeros), labels(3, skips), labels(2, unordered),
+        labels(-1, zeros), labels(1 << 30, zeros)}) {
+    ASSERT_TRUE(
+        write_cache_entry(entry, kPlanarClustersEntry, planar_clusters_key(m.mesh, {}), payload));
+    const ClusteredModel again = cluster_model(m.mesh, {}, dir);
+    EXPECT_EQ(again.cache, CacheResult::kReplaced);
+    EXPECT_EQ(again.face_cluster, fresh.face_cluster);
+  }
+  // one cluster of every face, numbered right, is a labelling the cache takes as it is
+  ASSERT_TRUE(write_cache_entry(entry, kPlanarClustersEntry, planar_clusters_key(m.mesh, {}),
+                                labels(1, zeros)));
+  const ClusteredModel one = cluster_model(m.mesh, {}, dir);
+  EXPECT_EQ(one.cache, CacheResult::kHit);
+  EXPECT_EQ(one.planar_clusters, 1);
+}
+
 TEST(ClusterCache, UnwritableFolderOnlyTurnsTheCacheOff) {
   const Model m = load_model("gen:cube");
   // a file where the folder should be

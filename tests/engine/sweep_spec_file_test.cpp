@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "engine/error.h"
+#include "engine/model.h"
 #include "tests/test_files.h"
 
 namespace plinth {
@@ -132,6 +133,22 @@ output: {jsonl: out/jobs.jsonl}
 }
 
 // unknown keys, bad values and missing keys: errors naming the file and the key
+// (found by the sweep_spec fuzzer: a name longer than a path may be threw a filesystem error)
+TEST(SweepSpecFile, NamesTooLongForAPathAreModelsThatFailToLoadNotCrashes) {
+  const std::string name = "gen:" + std::string(5000, 'a');
+  const SweepSpecFile file = parse_sweep_spec(
+      "objects: [" + name + "]\nenvironments: [gen:table]\n", "long.yaml", test::temp_dir());
+  ASSERT_EQ(file.spec.objects.size(), 1u);
+  EXPECT_EQ(file.spec.objects[0].source, name);
+  const std::string path = (test::temp_dir() / (std::string(5000, 'b') + ".off")).string();
+  try {
+    load_model(path);
+    ADD_FAILURE() << "a path too long loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+  }
+}
+
 TEST(SweepSpecFile, UnknownKeysAndBadValuesNameTheKey) {
   const std::string minimal = "objects: [gen:cube]\nenvironments: [gen:table]\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
@@ -187,6 +204,11 @@ TEST(SweepSpecFile, UnknownKeysAndBadValuesNameTheKey) {
       {"objects: [gen:cube]\nenvironments: [{path: gen:table, name: t}]\n",
        "environments[0].name: names a composed scene only"},
       {"- a\n- b\n", "the spec: must be a map of keys"},
+      // (found by the sweep_spec fuzzer: a list as a key threw yaml-cpp's own exception)
+      {"objects: [gen:cube]\nenvironments: [{scene: [{[1, 2]: gen:table}]}]\n",
+       "environments[0].scene[0]: has a key that is not a word"},
+      {"? [objects]\n: [gen:cube]\nenvironments: [gen:table]\n",
+       "the spec: has a key that is not a word"},
       {"objects: [gen:cube\n", "not valid YAML: line"},
   };
   for (const auto& [yaml, expected] : cases) {

@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// One libFuzzer binary per target (PLINTH_FUZZ_TARGET names it): a violated rule aborts, so
+// libFuzzer keeps the input as a finding.
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string_view>
+
+#include "tests/fuzz/fuzz_targets.h"
+
+namespace {
+
+// this binary's target
+const plinth::fuzz::Target& target() {
+  static const plinth::fuzz::Target* found = [] {
+    for (const plinth::fuzz::Target& t : plinth::fuzz::targets()) {
+      if (std::strcmp(t.name, PLINTH_FUZZ_TARGET) == 0) {
+        return &t;
+      }
+    }
+    std::fprintf(stderr, "no fuzz target named %s\n", PLINTH_FUZZ_TARGET);
+    std::abort();
+  }();
+  return *found;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  if (const plinth::fuzz::Violation v = target().run(bytes)) {
+    std::fprintf(stderr, "plinth fuzz %s: %s\n", target().name, v->c_str());
+    std::abort();
+  }
+  return 0;
+}
