@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -63,12 +64,26 @@ void bind_text(sqlite3_stmt* s, int k, const std::string& v) {
   sqlite3_bind_text(s, k, v.c_str(), int(v.size()), SQLITE_TRANSIENT);
 }
 
+// the last error: SQLite's message and, when a system call failed, the system's reason (a full
+// disk, a file size limit, a read-only folder)
+std::string store_error(sqlite3* db, const char* message = nullptr) {
+  std::string why = message ? message : sqlite3_errmsg(db);
+  const int code = sqlite3_errcode(db) & 0xff;
+  if (const int e = sqlite3_system_errno(db); e != 0 && code != SQLITE_BUSY) {
+    why += std::string(" (") + std::strerror(e) + ")";
+  }
+  return why;
+}
+
+// undo an open transaction; its own failure must not hide the error that led here
+void rollback(sqlite3* db) { sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr); }
+
 }  // namespace
 
 ResultStore::ResultStore(const std::filesystem::path& path) : path_(path) {
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
       SQLITE_OK) {
-    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    const std::string why = db_ ? store_error(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
     throw InputError(path.string(), "cannot open the result store: " + why);
@@ -90,7 +105,7 @@ ResultStore::~ResultStore() { sqlite3_close(db_); }
 void ResultStore::exec(const std::string& sql) const {
   char* message = nullptr;
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
-    const std::string why = message ? message : sqlite3_errmsg(db_);
+    const std::string why = store_error(db_, message);
     sqlite3_free(message);
     throw InputError(path_.string(), "result store: " + why);
   }
@@ -133,8 +148,9 @@ void ResultStore::bind(const std::string& fingerprint, int64_t jobs, const std::
     bind_text(put.s, 1, key);
     bind_text(put.s, 2, text);
     if (sqlite3_step(put.s) != SQLITE_DONE) {
-      exec("ROLLBACK");
-      throw InputError(path_.string(), std::string("result store: ") + sqlite3_errmsg(db_));
+      const std::string why = store_error(db_);
+      rollback(db_);
+      throw InputError(path_.string(), "result store: " + why);
     }
   }
   exec("COMMIT");
@@ -186,8 +202,8 @@ void ResultStore::put_models(const std::vector<ModelRow>& models) {
       bind_text(put.s, 11, m.model_class);
     }
     if (sqlite3_step(put.s) != SQLITE_DONE) {
-      const std::string why = sqlite3_errmsg(db_);
-      exec("ROLLBACK");
+      const std::string why = store_error(db_);
+      rollback(db_);
       throw InputError(path_.string(), "result store: " + why);
     }
   }
@@ -244,8 +260,8 @@ void ResultStore::put_jobs(const std::vector<JobRow>& jobs) {
       bind_text(s, 35, j.error);
     }
     if (sqlite3_step(s) != SQLITE_DONE) {
-      const std::string why = sqlite3_errmsg(db_);
-      exec("ROLLBACK");
+      const std::string why = store_error(db_);
+      rollback(db_);
       throw InputError(path_.string(), "result store: " + why);
     }
   }
@@ -299,7 +315,7 @@ std::vector<JobRow> ResultStore::jobs() const {
     out.push_back(std::move(j));
   }
   if (rc != SQLITE_DONE) {
-    throw InputError(path_.string(), std::string("result store: ") + sqlite3_errmsg(db_));
+    throw InputError(path_.string(), "result store: " + store_error(db_));
   }
   return out;
 }
@@ -328,7 +344,7 @@ std::vector<ModelRow> ResultStore::models() const {
     out.push_back(std::move(m));
   }
   if (rc != SQLITE_DONE) {
-    throw InputError(path_.string(), std::string("result store: ") + sqlite3_errmsg(db_));
+    throw InputError(path_.string(), "result store: " + store_error(db_));
   }
   return out;
 }
@@ -338,7 +354,7 @@ void ResultStore::put_value(const std::string& key, const std::string& text) {
   bind_text(put.s, 1, key);
   bind_text(put.s, 2, text);
   if (sqlite3_step(put.s) != SQLITE_DONE) {
-    throw InputError(path_.string(), std::string("result store: ") + sqlite3_errmsg(db_));
+    throw InputError(path_.string(), "result store: " + store_error(db_));
   }
 }
 
@@ -385,8 +401,7 @@ void ResultStore::merge_from(const std::filesystem::path& in) {
   Statement attach(db_, "ATTACH DATABASE ?1 AS source", path_);
   bind_text(attach.s, 1, in.string());
   if (sqlite3_step(attach.s) != SQLITE_DONE) {
-    throw InputError(in.string(),
-                     std::string("cannot open the result store: ") + sqlite3_errmsg(db_));
+    throw InputError(in.string(), "cannot open the result store: " + store_error(db_));
   }
   try {
     exec(
@@ -394,7 +409,7 @@ void ResultStore::merge_from(const std::filesystem::path& in) {
         "INSERT OR REPLACE INTO models SELECT * FROM source.models; "
         "INSERT OR IGNORE INTO sweep SELECT * FROM source.sweep; COMMIT;");
   } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    rollback(db_);
     sqlite3_exec(db_, "DETACH DATABASE source", nullptr, nullptr, nullptr);
     throw;
   }
@@ -472,7 +487,7 @@ void export_store(const std::filesystem::path& path, const std::string& table, b
     }
   }
   if (rc != SQLITE_DONE) {
-    throw InputError(path.string(), std::string("result store: ") + sqlite3_errmsg(db));
+    throw InputError(path.string(), "result store: " + store_error(db));
   }
 }
 

@@ -54,7 +54,20 @@ struct JobRef {
   int32_t object, env, click;
 };
 
-// the fingerprint of a sweep: its models' sources and meshes, its clicks and options
+// a mesh's hash as 16 hex digits: positions and indices
+std::string mesh_hash_hex(const Mesh& mesh) {
+  Fnv f;
+  f.add(uint64_t(mesh.V.rows()));
+  f.add(mesh.V.data(), size_t(mesh.V.size()) * sizeof(double));
+  f.add(mesh.F.data(), size_t(mesh.F.size()) * sizeof(int32_t));
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
+}
+
+// the fingerprint of a sweep: its models' sources, its environments' meshes (their clicks
+// number the jobs), its clicks and options; the objects' meshes are checked one by one
+// (check_object_meshes), so that a sweep resumes past an object that no longer loads
 std::string fingerprint(const SweepSpec& spec,
                         const std::vector<std::shared_ptr<const PlacementModel>>& models,
                         const std::vector<std::vector<Eigen::Vector3d>>& clicks) {
@@ -63,7 +76,7 @@ std::string fingerprint(const SweepSpec& spec,
     f.add(uint64_t(s.size()));
     f.add(s.data(), s.size());
   };
-  add_text("plinth sweep 2");
+  add_text("plinth sweep 3");
   for (const auto* list : {&spec.objects, &spec.envs}) {
     f.add(uint64_t(list->size()));
     for (const SweepModel& m : *list) {
@@ -87,15 +100,8 @@ std::string fingerprint(const SweepSpec& spec,
       add_text(m.clicks ? click_set_text(*m.clicks) : "");
     }
   }
-  for (const auto& m : models) {
-    if (!m) {
-      f.add(uint8_t(0));
-      continue;
-    }
-    const Mesh& mesh = m->model().mesh;
-    f.add(uint64_t(mesh.V.rows()));
-    f.add(mesh.V.data(), size_t(mesh.V.size()) * sizeof(double));
-    f.add(mesh.F.data(), size_t(mesh.F.size()) * sizeof(int32_t));
+  for (size_t k = spec.objects.size(); k < models.size(); ++k) {
+    add_text(models[k] ? mesh_hash_hex(models[k]->model().mesh) : "");
   }
   add_text(click_set_text(spec.clicks));
   for (const auto& list : clicks) {
@@ -139,6 +145,77 @@ std::string fingerprint(const SweepSpec& spec,
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
   return hex;
+}
+
+// before a store holding this sweep is bound again: an environment that loaded when its jobs
+// ran must load now, for its clicks number the jobs
+void check_envs_load(const ResultStore& store, const SweepSpec& spec,
+                     const std::vector<ModelRow>& rows) {
+  if (store.value("fingerprint").empty()) {
+    return;
+  }
+  const size_t n_objects = spec.objects.size();
+  for (const ModelRow& stored : store.models()) {
+    const size_t e = n_objects + size_t(stored.id);
+    if (stored.role == "env" && stored.error.empty() && stored.id >= 0 && e < rows.size() &&
+        !rows[e].error.empty() && stored.source == rows[e].source) {
+      throw InputError(store.path().string(),
+                       "environment " + std::to_string(stored.id) + " (" + stored.source +
+                           ") loaded when the store's jobs ran but not now: " + rows[e].error +
+                           "; its clicks number the jobs, so the sweep resumes only with it "
+                           "(restore it, or use another --db file)");
+    }
+  }
+}
+
+// the objects' meshes against those the store's jobs ran with (its "object_meshes"): the same,
+// or gone (a file deleted or unreadable since: its committed jobs stay, its pending ones fail
+// with its error, and its row keeps what was measured) pass; a changed or a newly loading
+// object is another sweep. A store without them records this run's.
+void check_object_meshes(ResultStore& store, const SweepSpec& spec,
+                         const std::vector<std::shared_ptr<const PlacementModel>>& models,
+                         std::vector<ModelRow>& rows) {
+  const size_t n_objects = spec.objects.size();
+  nlohmann::json now = nlohmann::json::array();
+  for (size_t o = 0; o < n_objects; ++o) {
+    now.push_back(models[o] ? mesh_hash_hex(models[o]->model().mesh) : "");
+  }
+  const std::string stored_text = store.value("object_meshes");
+  if (stored_text.empty()) {
+    store.put_value("object_meshes", now.dump());
+    return;
+  }
+  const nlohmann::json before = nlohmann::json::parse(stored_text, nullptr, false);
+  if (!before.is_array() || before.size() != n_objects) {
+    throw InputError(store.path().string(),
+                     "the result store's object_meshes are damaged; use another --db file");
+  }
+  std::vector<ModelRow> stored_rows;
+  for (size_t o = 0; o < n_objects; ++o) {
+    const std::string was = before[o].is_string() ? before[o].get<std::string>() : "?";
+    if (was == now[o].get<std::string>()) {
+      continue;
+    }
+    if (!was.empty() && was != "?" && !models[o]) {
+      // gone since: the row keeps what was measured, with why it did not load now
+      if (stored_rows.empty()) {
+        stored_rows = store.models();
+      }
+      for (const ModelRow& r : stored_rows) {
+        if (r.role == "object" && r.id == int32_t(o)) {
+          const std::string error = rows[o].error;
+          rows[o] = r;
+          rows[o].error = error;
+        }
+      }
+      continue;
+    }
+    throw InputError(store.path().string(),
+                     "object " + std::to_string(o) + " (" + spec.objects[o].source + ") " +
+                         (was.empty() ? "loads now but did not when the store's jobs ran"
+                                      : "has changed since the store's jobs ran") +
+                         "; use another --db file");
+  }
 }
 
 // run one job
@@ -405,7 +482,9 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
   // the store: this sweep's (this shard's), with what earlier runs committed
   const std::string shard =
       spec.shards > 1 ? std::to_string(spec.shard + 1) + "/" + std::to_string(spec.shards) : "";
+  check_envs_load(store, spec, rows);
   store.bind(fingerprint(spec, models, clicks), summary.sweep_jobs, shard);
+  check_object_meshes(store, spec, models, rows);
   store.put_models(rows);
   // and how to see it again: the models as they load, the clicks, gravity, the switches
   nlohmann::json described = {

@@ -2,7 +2,7 @@
 # One binary; ctest runs each test on its own (gtest_discover_tests).
 include(GoogleTest)
 add_subdirectory(fuzz)
-add_executable(plinth_tests
+set(PLINTH_TEST_SOURCES
   datasets/fetch_psb_test.cpp
   datasets/generated/generated_models_test.cpp
   engine/cli/main_test.cpp
@@ -60,6 +60,25 @@ add_executable(plinth_tests
   kernels/polygon_triangulation_test.cpp
   kernels/weld_vertices_test.cpp
 )
+
+# sanitizer builds test what their sanitizer finds most in, to keep CI in its budget:
+# ASan+UBSan the readers, caches, stores, sweeps, the command line and every kernel;
+# TSan the code that runs in parallel (the clustering kernel, the convex decomposition, the
+# reach map, the placement search and the sweep)
+set(PLINTH_TSAN_TEST_SOURCES
+  engine/placement_test.cpp
+  engine/sweep_test.cpp
+  kernels/convex_decomposition_test.cpp
+  kernels/planar_clusters_test.cpp
+  kernels/reach_map_test.cpp
+)
+if(PLINTH_SANITIZE MATCHES "thread")
+  set(PLINTH_TEST_SOURCES ${PLINTH_TSAN_TEST_SOURCES})
+elseif(PLINTH_SANITIZE)
+  list(FILTER PLINTH_TEST_SOURCES EXCLUDE REGEX
+       "(fetch_psb|generated_models|heatmap|heatmap_image|physics_referee|psb_classes|reach|reach_map_check|render|report|robot|scene_export|shared_datasets|validation)_test")
+endif()
+add_executable(plinth_tests ${PLINTH_TEST_SOURCES})
 target_link_libraries(plinth_tests PRIVATE plinth_engine plinth_fuzz_targets GTest::gmock_main TBB::tbb SQLite::SQLite3 ${OpenCV_LIBS}
                       plinth_warnings)
 target_compile_definitions(plinth_tests PRIVATE

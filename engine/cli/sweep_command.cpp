@@ -127,6 +127,17 @@ void export_jobs(const std::string& db, const SweepExports& exports) {
 }
 
 // one rank of an MPI sweep: its shard into its own store, then rank 1 merges every rank's
+// a store that failed while the sweep wrote to it (a full disk, a read-only folder): the error
+// says that what was committed is kept and how to go on; other errors as they are
+InputError with_resume_hint(const InputError& e) {
+  if (e.problem().rfind("result store: ", 0) != 0) {
+    return e;
+  }
+  return InputError(e.file(), e.problem() +
+                                  "; the jobs committed before it are kept: rerun the same "
+                                  "command to resume once the store can be written");
+}
+
 int run_rank(SweepSpec spec, const std::string& db, int threads, const SweepExports& exports,
              const MpiWorld& world) {
   if (spec.shards > 1) {
@@ -155,7 +166,7 @@ int run_rank(SweepSpec spec, const std::string& db, int threads, const SweepExpo
       code = stopped_exit(s, rank_store_path(db, world.rank(), world.size()));
     }
   } catch (const InputError& e) {
-    std::fprintf(stderr, "plinth: error (%s): %s\n", label.c_str(), e.what());
+    std::fprintf(stderr, "plinth: error (%s): %s\n", label.c_str(), with_resume_hint(e).what());
     code = 2;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "plinth: error (%s): %s\n", label.c_str(), e.what());
@@ -220,9 +231,11 @@ int run_sweep_command(SweepSpec spec, const std::string& db, int threads,
   const auto limit = thread_limit(threads, 1);
   ResultStore store(db);
   SweepSummary s;
-  {
+  try {
     const StopOnSignals signals;
     s = run_sweep(spec, store, progress_printer(""), &stop_requested);
+  } catch (const InputError& e) {
+    throw with_resume_hint(e);
   }
   if (s.stopped) {
     return stopped_exit(s, db);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // One libFuzzer binary per target (PLINTH_FUZZ_TARGET names it): a violated rule aborts, so
 // libFuzzer keeps the input as a finding.
+#include <tbb/global_control.h>
+
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +28,12 @@ const plinth::fuzz::Target& target() {
 }
 
 }  // namespace
+
+// one thread: libFuzzer runs one input at a time, and targets fuzzed side by side share the cores
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  static tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);

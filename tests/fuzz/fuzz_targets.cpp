@@ -105,13 +105,14 @@ Violation load_and_use(const std::string& path) {
     if (Violation v = check_mesh(model.mesh)) {
       return v;
     }
-    if (model.mesh.F.rows() <= kClusterFaces) {
-      if (Violation v = check_clusters(model.mesh, cluster_model(model.mesh))) {
-        return v;
-      }
-    }
+    // (preparing clusters the model too)
     if (model.mesh.F.rows() <= kPrepareFaces) {
-      prepare_placement_model(std::move(model));
+      const Mesh mesh = model.mesh;
+      const auto prepared = prepare_placement_model(std::move(model));
+      return check_clusters(mesh, prepared->clusters());
+    }
+    if (model.mesh.F.rows() <= kClusterFaces) {
+      return check_clusters(model.mesh, cluster_model(model.mesh));
     }
   } catch (const InputError& e) {
     return check_input_error(e, path);

@@ -502,6 +502,155 @@ TEST(Cli, SweepKilledAndResumedEqualsAnUninterruptedRun) {
             2);
 }
 
+// a file size limit the store outgrows, as a full disk (ulimit -f, in the 512-byte blocks of
+// sh; its signal ignored, for a full disk sends none): a sweep's writes fail part-way through
+constexpr char kStoreLimit[] = "trap '' XFSZ; ulimit -f 400; ";
+
+// every row of `part` is the row of its id in `whole`
+void expect_rows_of(const std::vector<nlohmann::json>& part,
+                    const std::vector<nlohmann::json>& whole) {
+  for (const nlohmann::json& row : part) {
+    const size_t id = row.at("id").get<size_t>();
+    ASSERT_LT(id, whole.size());
+    EXPECT_EQ(row, whole[id]);
+  }
+}
+
+// a full disk stops a sweep with an error naming the store; what it committed is kept, and a
+// rerun once there is room completes it as an uninterrupted run
+TEST(Cli, SweepOnAFullDiskKeepsWhatItCommittedAndResumes) {
+  const std::string whole = (test::temp_dir() / "whole.db").string();
+  uninterrupted_sweep(whole);
+  const auto all = store_rows(whole);
+  const std::string full = (test::temp_dir() / "full.db").string();
+  const CliRun r = plinth(kInterruptedSweep + full, kStoreLimit);
+  ASSERT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(full + ": result store: "));
+  EXPECT_THAT(r.err, HasSubstr("the jobs committed before it are kept"));
+  const auto kept = store_rows(full);
+  EXPECT_GT(kept.size(), 0u);
+  EXPECT_LT(kept.size(), all.size());
+  expect_rows_of(kept, all);
+  const CliRun resumed = plinth(kInterruptedSweep + full);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(store_rows(full), all);
+}
+
+// a store that cannot be written (a read-only folder and file) is an error naming it, and it is
+// left as it was; once writable, a rerun completes it
+TEST(Cli, SweepIntoAReadOnlyStoreSaysSoAndChangesNothing) {
+  const std::string whole = (test::temp_dir() / "whole.db").string();
+  uninterrupted_sweep(whole);
+  const std::filesystem::path dir = test::temp_dir() / "readonly";
+  std::filesystem::create_directories(dir);
+  const std::string db = (dir / "part.db").string();
+  ASSERT_EQ(plinth(kInterruptedSweep + db, kStoreLimit).code, 2);
+  const auto before = store_rows(db);
+  ASSERT_FALSE(before.empty());
+  // read-only: by modes, and for root (whom modes do not stop) as another user
+  using std::filesystem::perms;
+  std::filesystem::permissions(db, perms::owner_read | perms::group_read | perms::others_read);
+  std::filesystem::permissions(dir, perms::owner_read | perms::owner_exec | perms::group_read |
+                                        perms::group_exec | perms::others_read |
+                                        perms::others_exec);
+  const std::string as =
+      ::getuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  const CliRun r = plinth(kInterruptedSweep + db, as);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(db + ": "));
+  EXPECT_THAT(r.err, HasSubstr("result store"));
+  std::filesystem::permissions(dir, perms::owner_all, std::filesystem::perm_options::add);
+  std::filesystem::permissions(db, perms::owner_write, std::filesystem::perm_options::add);
+  EXPECT_EQ(store_rows(db), before);
+  const CliRun resumed = plinth(kInterruptedSweep + db);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(store_rows(db), store_rows(whole));
+}
+
+// an OFF box x by y by z standing on the origin
+std::string box_off(double x, double y, double z) {
+  std::ostringstream s;
+  s << "OFF\n8 6 0\n";
+  for (int k = 0; k < 8; ++k) {
+    s << ((k & 1) ? x / 2 : -x / 2) << ' ' << ((k & 2) ? y / 2 : -y / 2) << ' '
+      << ((k & 4) ? z : 0.0) << '\n';
+  }
+  s << "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+  return s.str();
+}
+
+// a model file deleted since a sweep's jobs ran: the rerun keeps every committed row, fails the
+// object's pending jobs with its error and completes the rest; a changed object, or a deleted
+// environment (its clicks number the jobs), is an error naming the store and the model
+TEST(Cli, SweepResumesPastADeletedObjectAndRefusesAChangedOne) {
+  const std::filesystem::path dir = test::temp_dir();
+  const std::string a = test::write_file("a.off", box_off(0.1, 0.1, 0.1));
+  const std::string b = test::write_file("b.off", box_off(0.2, 0.1, 0.05));
+  const std::string c = test::write_file("c.off", box_off(0.05, 0.05, 0.2));
+  const std::string slab = test::write_file("slab.off", box_off(1.0, 0.8, 0.05));
+  const std::string args = "sweep --objects " + a + " " + b + " " + c + " --envs gen:table " +
+                           slab + " --clicks grid:0.1 --no-clearance --batch 4 --threads 2 --db ";
+  const std::string whole = (dir / "whole.db").string(), part = (dir / "part.db").string();
+  ASSERT_EQ(plinth(args + whole).code, 0);
+  const auto all = store_rows(whole);
+  ASSERT_EQ(plinth(args + part, kStoreLimit).code, 2);
+  const auto before = store_rows(part);
+  ASSERT_FALSE(before.empty());
+  ASSERT_LT(before.size(), all.size());
+
+  // b deleted: the sweep completes, b's pending jobs with its error
+  std::filesystem::rename(b, dir / "b.saved");
+  const CliRun resumed = plinth(args + part);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  const auto after = store_rows(part);
+  ASSERT_EQ(after.size(), all.size());
+  expect_rows_of(before, after);
+  std::set<int64_t> committed;
+  for (const auto& row : before) {
+    committed.insert(row.at("id").get<int64_t>());
+  }
+  int failed = 0;
+  for (const auto& row : after) {
+    if (committed.count(row.at("id").get<int64_t>())) {
+      continue;
+    }
+    if (row.at("object").get<int>() == 1) {
+      EXPECT_THAT(row.at("error").get<std::string>(), HasSubstr("b.off")) << row;
+      ++failed;
+    } else {
+      EXPECT_EQ(row, all[row.at("id").get<size_t>()]);
+    }
+  }
+  EXPECT_GT(failed, 0);
+  // its model row keeps what was measured, with why it did not load
+  for (const auto& m : store_rows(part, "models")) {
+    if (m.at("role") == "object" && m.at("id") == 1) {
+      EXPECT_GT(m.at("triangles").get<int64_t>(), 0);
+      EXPECT_THAT(m.at("error").get<std::string>(), HasSubstr("b.off"));
+    }
+  }
+
+  // b back but changed: another sweep's object
+  test::write_file("b.off", box_off(0.3, 0.1, 0.05));
+  const CliRun changed = plinth(args + part);
+  EXPECT_EQ(changed.code, 2);
+  EXPECT_THAT(changed.err, HasSubstr(part + ": object 1 (" + b + ") has changed"));
+  // b as it was: nothing left to run
+  std::filesystem::rename(dir / "b.saved", b);
+  const CliRun again = plinth(args + part);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(store_rows(part), after);
+
+  // the environment deleted: its clicks number the jobs, so no resume without it
+  const std::string part2 = (dir / "part2.db").string();
+  ASSERT_EQ(plinth(args + part2, kStoreLimit).code, 2);
+  std::filesystem::remove(slab);
+  const CliRun no_env = plinth(args + part2);
+  EXPECT_EQ(no_env.code, 2);
+  EXPECT_THAT(no_env.err, HasSubstr(part2 + ": environment 1 (" + slab + ") loaded when"));
+  EXPECT_THAT(no_env.err, HasSubstr("its clicks number the jobs"));
+}
+
 // a sweep from a spec file: its outputs, its composed scene and region, and the same store as
 // the same sweep given by options
 TEST(Cli, SweepFromASpecFile) {
