@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/heatmap_image.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
+
+#include "kernels/parallel_for.h"
 
 namespace plinth {
 namespace {
@@ -162,7 +162,7 @@ Image render_top_view(const PlacementModel& env, const TopView& view, const Heat
   std::vector<double> height(n, std::nan("")), shade(n, 0);
   std::vector<uint8_t> below(n, 0);
   const Eigen::Vector3d light = (0.8 * view.up_W - 0.3 * view.e1_W + 0.5 * view.e2_W).normalized();
-  tbb::parallel_for(0, layout.map_height, [&](int y) {
+  parallel_for(0, layout.map_height, [&](int y) {
     for (int x = 0; x < layout.map_width; ++x) {
       const double u = view.lo.x() + (x + 0.5) / layout.pixels_per_metre;
       const double v = view.hi.y() - (y + 0.5) / layout.pixels_per_metre;
@@ -186,7 +186,7 @@ Image render_top_view(const PlacementModel& env, const TopView& view, const Heat
   }
   const double span = hi > lo ? hi - lo : 1.0;
   // each pixel: a warm grey by shade and height, darker where the height jumps, dim below a level
-  tbb::parallel_for(0, layout.map_height, [&](int y) {
+  parallel_for(0, layout.map_height, [&](int y) {
     for (int x = 0; x < layout.map_width; ++x) {
       const size_t k = size_t(y) * size_t(layout.map_width) + size_t(x);
       if (!std::isfinite(height[k])) {

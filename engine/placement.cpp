@@ -1,9 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/placement.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -18,6 +15,7 @@
 #include "kernels/convex_hull_3d.h"
 #include "kernels/face_adjacency.h"
 #include "kernels/face_components.h"
+#include "kernels/parallel_for.h"
 #include "kernels/polygon_margin.h"
 #include "kernels/settle_support.h"
 #include "kernels/slab_section.h"
@@ -1136,16 +1134,16 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
   };
   if (options.all) {
     std::vector<Outcome> outcomes(candidates.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, candidates.size(), 16),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        for (size_t k = range.begin(); k != range.end(); ++k) {
-                          if (past_limit()) {
-                            return;
+    parallel_for_ranges(size_t(0), candidates.size(), size_t(16),
+                        [&](const IndexRange<size_t>& range) {
+                          for (size_t k = range.begin(); k != range.end(); ++k) {
+                            if (past_limit()) {
+                              return;
+                            }
+                            outcomes[k] = outcome_of(candidates[k]);
+                            ++tested;
                           }
-                          outcomes[k] = outcome_of(candidates[k]);
-                          ++tested;
-                        }
-                      });
+                        });
     if (late.load()) {
       throw timed_out();
     }

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/reach_map_check.h"
 
-#include <tbb/parallel_for.h>
-
 #include <random>
+
+#include "kernels/parallel_for.h"
 
 namespace plinth {
 
@@ -50,7 +50,7 @@ ReachMapCheck check_reach_map(const ReachMap& map, const ArmKinematics& arm, int
   // exact IK on each pose
   std::vector<char> exact(check.X.size(), 0);
   const Eigen::VectorXd middle = 0.5 * (arm.lower() + arm.upper());
-  tbb::parallel_for(size_t(0), check.X.size(), [&](size_t k) {
+  parallel_for(size_t(0), check.X.size(), [&](size_t k) {
     exact[k] = arm.inverse(check.X[k], middle, ik).has_value() ? 1 : 0;
   });
   // and the map

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/render.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/error.h"
+#include "kernels/parallel_for.h"
 #include "kernels/ray_scene.h"
 
 namespace plinth {
@@ -89,7 +88,7 @@ Image render_clusters(const Mesh& mesh, const std::vector<int32_t>& face_cluster
 
   // one ray per pixel, rows in parallel
   const RayScene scene(mesh.V, mesh.F);
-  tbb::parallel_for(0, options.height, [&](int row) {
+  parallel_for(0, options.height, [&](int row) {
     for (int col = 0; col < options.width; ++col) {
       const Eigen::Vector3d origin = centre + (col + 0.5 - 0.5 * options.width) * pixel * right +
                                      (0.5 * options.height - row - 0.5) * pixel * up -

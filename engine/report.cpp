@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/report.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,6 +19,7 @@
 #include "engine/report_assets.h"
 #include "engine/result_store.h"
 #include "engine/sweep.h"
+#include "kernels/parallel_for.h"
 
 namespace plinth {
 namespace {
@@ -309,7 +308,7 @@ void ReportWriter::load_models() {
   }
   std::sort(wanted.begin(), wanted.end());
   wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
-  tbb::parallel_for(size_t(0), wanted.size(), [&](size_t k) {
+  parallel_for(size_t(0), wanted.size(), [&](size_t k) {
     const auto [is_env, id] = wanted[k];
     const SweepModel& spec = is_env ? env_specs[size_t(id)] : object_specs[size_t(id)];
     try {

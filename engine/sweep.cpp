@@ -2,8 +2,6 @@
 #include "engine/sweep.h"
 
 #include <glob.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +13,7 @@
 #include "engine/file_bytes.h"
 #include "engine/model_summary.h"
 #include "engine/psb_classes.h"
+#include "kernels/parallel_for.h"
 
 namespace plinth {
 namespace {
@@ -419,7 +418,7 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
   const size_t n_objects = spec.objects.size(), n = n_objects + spec.envs.size();
   std::vector<std::shared_ptr<const PlacementModel>> models(n);
   std::vector<ModelRow> rows(n);
-  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+  parallel_for(size_t(0), n, [&](size_t i) {
     ModelRow& row = rows[i];
     const bool object = i < n_objects;
     row.id = int32_t(object ? i : i - n_objects);
@@ -462,7 +461,7 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
 
   // the clicks of each environment, and the jobs in their fixed order
   std::vector<std::vector<Eigen::Vector3d>> clicks(spec.envs.size());
-  tbb::parallel_for(size_t(0), spec.envs.size(), [&](size_t e) {
+  parallel_for(size_t(0), spec.envs.size(), [&](size_t e) {
     if (models[n_objects + e]) {
       const ClickSet& set = spec.envs[e].clicks ? *spec.envs[e].clicks : spec.clicks;
       clicks[e] = clicks_for(*models[n_objects + e], set, spec.place.gravity_W, int(e));
@@ -542,31 +541,29 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
       progress(at);
     }
   };
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, pending.size(), 1),
-      [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t k = range.begin(); k != range.end(); ++k) {
-          // (asked to stop: no job starts)
-          if (stop != nullptr && stop->load()) {
-            return;
-          }
-          const int64_t id = pending[k];
-          const JobRef& ref = jobs[size_t(id)];
-          PlacementMemo* memo = memos[size_t(ref.env) * n_objects + size_t(ref.object)].get();
-          JobRow row = run_job(id, ref, spec, models, rows, clicks, object_place, memo);
-          std::vector<JobRow> full;
-          {
-            const std::lock_guard<std::mutex> lock(gather_mutex);
-            gathered.push_back(std::move(row));
-            if (gathered.size() >= size_t(spec.batch)) {
-              full.swap(gathered);
-            }
-          }
-          if (!full.empty()) {
-            commit(std::move(full));
-          }
+  parallel_for_ranges(size_t(0), pending.size(), size_t(1), [&](const IndexRange<size_t>& range) {
+    for (size_t k = range.begin(); k != range.end(); ++k) {
+      // (asked to stop: no job starts)
+      if (stop != nullptr && stop->load()) {
+        return;
+      }
+      const int64_t id = pending[k];
+      const JobRef& ref = jobs[size_t(id)];
+      PlacementMemo* memo = memos[size_t(ref.env) * n_objects + size_t(ref.object)].get();
+      JobRow row = run_job(id, ref, spec, models, rows, clicks, object_place, memo);
+      std::vector<JobRow> full;
+      {
+        const std::lock_guard<std::mutex> lock(gather_mutex);
+        gathered.push_back(std::move(row));
+        if (gathered.size() >= size_t(spec.batch)) {
+          full.swap(gathered);
         }
-      });
+      }
+      if (!full.empty()) {
+        commit(std::move(full));
+      }
+    }
+  });
   if (!gathered.empty()) {
     commit(std::move(gathered));
   }

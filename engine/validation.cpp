@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/validation.h"
 
-#include <tbb/parallel_for.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -13,6 +11,7 @@
 #include <sstream>
 
 #include "engine/placement_summary.h"
+#include "kernels/parallel_for.h"
 
 namespace plinth {
 namespace {
@@ -107,7 +106,7 @@ ValidationReport validate(const std::vector<const PlacementModel*>& objects,
   referee_options.drop.gravity_W = 9.81 * options.place.gravity_W.normalized();
   std::vector<std::vector<ValidationTrial>> answers(queries.size());
   std::vector<char> empty(queries.size(), 0);
-  tbb::parallel_for(size_t(0), queries.size(), [&](size_t q) {
+  parallel_for(size_t(0), queries.size(), [&](size_t q) {
     const Query& query = queries[q];
     const PlacementModel& object = *objects[size_t(query.object)];
     const PlacementResult r = place(object, *envs[size_t(query.env)], query.click, options.place);

@@ -2,7 +2,6 @@
 #include "kernels/convex_decomposition.h"
 
 #include <HACD/hacdHACD.h>
-#include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include <unordered_map>
 
 #include "kernels/convex_hull_3d.h"
+#include "kernels/parallel_for.h"
 #include "kernels/weld_vertices.h"
 
 namespace plinth {
@@ -224,7 +224,7 @@ ConvexDecomposition convex_decomposition(const MatX3d& V, const MatX3i& F,
   // each component: one piece when convex, else HACD's
   std::vector<std::vector<int32_t>> local_piece(faces.size());
   std::vector<int32_t> local_count(faces.size(), 1);
-  tbb::parallel_for(size_t(0), faces.size(), [&](size_t k) {
+  parallel_for(size_t(0), faces.size(), [&](size_t k) {
     const Component c = extract(V, F, std::move(faces[k]));
     if (is_convex(c.V, c.F, options.convex_tolerance)) {
       local_piece[k].assign(c.faces.size(), 0);

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "kernels/planar_clusters.h"
 
-#include <tbb/parallel_for.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -10,6 +8,7 @@
 #include <queue>
 #include <unordered_map>
 
+#include "kernels/parallel_for.h"
 #include "kernels/spatial_partition.h"
 #include "kernels/union_find.h"
 
@@ -472,7 +471,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
 
   // each part on its own (in parallel), then the merges across the parts' borders
   std::vector<Stats> stats(size_t(num_parts) + 1);
-  tbb::parallel_for(0, num_parts, [&](int p) { run(inside[size_t(p)], stats[size_t(p)]); });
+  parallel_for(0, num_parts, [&](int p) { run(inside[size_t(p)], stats[size_t(p)]); });
   run(across, stats.back());
   for (const Stats& s : stats) {
     out.merges += s.merges;

@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "kernels/reach_map.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <atomic>
 #include <bit>
 #include <cmath>
 #include <stdexcept>
+
+#include "kernels/parallel_for.h"
 
 namespace plinth {
 namespace {
@@ -155,7 +154,7 @@ ReachMap build_reach_map(const ArmChain& chain, const ReachMapOptions& options) 
   while (true) {
     const uint64_t round = uint64_t(map.rounds);
     std::atomic<uint64_t> fresh{0};
-    tbb::parallel_for(tbb::blocked_range<uint64_t>(0, kChunks), [&](const auto& range) {
+    parallel_for_ranges(uint64_t(0), uint64_t(kChunks), uint64_t(1), [&](const auto& range) {
       std::vector<double> q(static_cast<size_t>(dof));
       std::vector<Eigen::Isometry3d> X_HT(kInner);
       for (uint64_t chunk = range.begin(); chunk != range.end(); ++chunk) {

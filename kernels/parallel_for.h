@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The project's parallel loops. They run on TBB's work-stealing pool; in a ThreadSanitizer build
+// (PLINTH_STD_THREADS) on plain std::threads instead, whose hand-offs TSan sees: Debian's TBB is
+// not instrumented, so TSan cannot see its scheduler synchronize and would report races in
+// every loop. The loops' bodies, and what they share, are the same in both.
+#pragma once
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace plinth {
+
+/// A chunk [begin(), end()) of a parallel loop's indices.
+template <typename T>
+struct IndexRange {
+  T lo, hi;
+  T begin() const { return lo; }
+  T end() const { return hi; }
+};
+
+/// body(range) over chunks covering [begin, end), none longer than `grain`, in parallel. An
+/// exception from a body stops the loop handing out chunks and is rethrown after it.
+template <typename T, typename Body>
+void parallel_for_ranges(T begin, T end, T grain, const Body& body) {
+#ifdef PLINTH_STD_THREADS
+  if (end <= begin) {
+    return;
+  }
+  grain = std::max<T>(grain, T(1));
+  std::atomic<T> next{begin};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  // each thread takes the next chunk until none is left
+  const auto work = [&] {
+    while (!failed.load()) {
+      const T lo = next.fetch_add(grain);
+      if (lo >= end) {
+        return;
+      }
+      try {
+        body(IndexRange<T>{lo, std::min<T>(end, T(lo + grain))});
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) {
+          error = std::current_exception();
+        }
+        failed.store(true);
+      }
+    }
+  };
+  const unsigned threads = std::max(2u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < threads; ++k) {
+    pool.emplace_back(work);
+  }
+  work();
+  for (std::thread& t : pool) {
+    t.join();
+  }
+  if (error) {
+    std::rethrow_exception(error);
+  }
+#else
+  // (the simple partitioner splits every range down to the grain)
+  tbb::parallel_for(
+      tbb::blocked_range<T>(begin, end, std::max<T>(grain, T(1))),
+      [&](const tbb::blocked_range<T>& r) {
+        body(IndexRange<T>{r.begin(), r.end()});
+      },
+      tbb::simple_partitioner());
+#endif
+}
+
+/// body(i) for every i in [begin, end), in parallel (exceptions as parallel_for_ranges).
+template <typename T, typename Body>
+void parallel_for(T begin, T end, const Body& body) {
+#ifdef PLINTH_STD_THREADS
+  parallel_for_ranges(begin, end, T(1), [&](const IndexRange<T>& r) {
+    for (T i = r.begin(); i != r.end(); ++i) {
+      body(i);
+    }
+  });
+#else
+  tbb::parallel_for(begin, end, body);
+#endif
+}
+
+}  // namespace plinth
