@@ -50,7 +50,7 @@ target_link_libraries(plinth_engine
           plinth_warnings)
 
 add_executable(plinth cli/main.cpp cli/demo.cpp cli/heatmap_command.cpp cli/mpi_world.cpp
-               cli/sweep_command.cpp)
+               cli/stop_signals.cpp cli/sweep_command.cpp)
 target_link_libraries(plinth PRIVATE plinth_engine CLI11::CLI11 TBB::tbb plinth_warnings)
 # MPI only in the command line's world file: sweeps across ranks under mpirun
 if(MPI_CXX_FOUND)

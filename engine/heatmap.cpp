@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/heatmap.h"
 
-#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 
 #include "engine/error.h"
 #include "engine/result_store.h"
+#include "kernels/parallel_for.h"
 
 namespace plinth {
 namespace {
@@ -174,7 +174,8 @@ TopView top_view(const PlacementModel& env, const Eigen::Vector3d& gravity_W,
 
 Heatmap compute_heatmap(std::shared_ptr<const PlacementModel> object,
                         std::shared_ptr<const PlacementModel> env, const HeatmapOptions& options,
-                        const std::function<void(const SweepProgress&)>& progress) {
+                        const std::function<void(const SweepProgress&)>& progress,
+                        const std::atomic<bool>* stop) {
   const auto start = std::chrono::steady_clock::now();
   if (!(options.resolution > 0) || !std::isfinite(options.resolution)) {
     throw std::invalid_argument("the heatmap's resolution must be a positive number of metres");
@@ -215,7 +216,7 @@ Heatmap compute_heatmap(std::shared_ptr<const PlacementModel> object,
   map.p_W.assign(cells, Eigen::Vector3d::Constant(std::nan("")));
 
   // each cell's surface point: what the view sees at its centre, on the level for a level's view
-  tbb::parallel_for(size_t(0), cells, [&](size_t k) {
+  parallel_for(size_t(0), cells, [&](size_t k) {
     const int i = int(k / size_t(map.width)), j = int(k % size_t(map.width));
     const ViewHit hit = view_hit(*env, map.view, map.view.lo.x() + (j + 0.5) * options.resolution,
                                  map.view.lo.y() + (i + 0.5) * options.resolution);
@@ -258,7 +259,12 @@ Heatmap compute_heatmap(std::shared_ptr<const PlacementModel> object,
     spec.batch = options.batch;
     const TemporaryStore temporary;
     ResultStore store(options.db.empty() ? temporary.path : options.db);
-    run_sweep(spec, store, progress);
+    const SweepSummary summary = run_sweep(spec, store, progress, stop);
+    if (summary.stopped) {
+      map.stopped = true;
+      map.committed = summary.ran;
+      return map;
+    }
     // read back: a job per surface cell, in cell order
     const std::vector<JobRow> rows = store.jobs();
     if (rows.size() != surface.size()) {

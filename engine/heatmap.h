@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -111,15 +112,21 @@ struct Heatmap {
   std::vector<double> levels;                   ///< the environment's supporting levels
   std::string object, env;                      ///< their sources
   double time_s = 0;
+  /// Stopped by the caller's flag before every cell was placed: the cells are not filled in
+  /// (the store, when options.db names one, keeps the `committed` cells placed for a rerun).
+  bool stopped = false;
+  int64_t committed = 0;
 };
 
 /// The heatmap of `object` on `env` (both prepared): the cells' surface points found by
 /// view_hit at their centres, each placed (click_only) through run_sweep into the store, and
-/// read back. `progress` as run_sweep's. Throws InputError naming the object when it has no
-/// contact candidate, std::invalid_argument for a bad resolution, level or grid size.
+/// read back. `progress` and `stop` as run_sweep's (stopped: Heatmap::stopped, no cell filled
+/// in). Throws InputError naming the object when it has no contact candidate,
+/// std::invalid_argument for a bad resolution, level or grid size.
 Heatmap compute_heatmap(std::shared_ptr<const PlacementModel> object,
                         std::shared_ptr<const PlacementModel> env, const HeatmapOptions& options,
-                        const std::function<void(const SweepProgress&)>& progress = {});
+                        const std::function<void(const SweepProgress&)>& progress = {},
+                        const std::atomic<bool>* stop = nullptr);
 
 /// {"resolution", "origin": [x, y], "width", "height", "values": [[number or null, ...], ...],
 /// "rejected_by": [[name, ...], ...], "value", "counts": {name: n}, "level", "levels", "cut",

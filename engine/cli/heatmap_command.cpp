@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "engine/cli/stop_signals.h"
 #include "engine/cli/sweep_command.h"
 #include "engine/file_bytes.h"
 #include "engine/render.h"
@@ -39,8 +40,26 @@ int run_heatmap_command(const HeatmapCommand& command) {
   const std::shared_ptr<const PlacementModel> env =
       load_placement_model(command.env, command.env_load, command.options.cache_dir);
   // the cells, then the pictures and the JSON
-  const Heatmap map =
-      compute_heatmap(object, env, command.options, progress_printer("heatmap: ", "cells"));
+  Heatmap map;
+  {
+    const StopOnSignals signals;
+    map = compute_heatmap(object, env, command.options, progress_printer("heatmap: ", "cells"),
+                          &stop_requested);
+  }
+  // stopped by a signal: no picture or JSON of a part of the cells
+  if (map.stopped) {
+    if (command.options.db.empty()) {
+      std::fprintf(stderr,
+                   "plinth: heatmap stopped by a signal: nothing written (give --db FILE to keep "
+                   "the cells placed for a rerun)\n");
+    } else {
+      std::fprintf(stderr,
+                   "plinth: heatmap stopped by a signal: nothing written; %lld cells of this run "
+                   "committed to %s: rerun the same command to resume\n",
+                   static_cast<long long>(map.committed), command.options.db.string().c_str());
+    }
+    return kStoppedExit;
+  }
   const HeatmapLayout layout = heatmap_layout(map.view, command.image);
   const Image view = render_top_view(*env, map.view, layout);
   write_png(command.png, value_image(map, layout, view));

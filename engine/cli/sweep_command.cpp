@@ -18,40 +18,13 @@
 #include <vector>
 
 #include "engine/cli/mpi_world.h"
+#include "engine/cli/stop_signals.h"
 #include "engine/error.h"
 #include "engine/file_bytes.h"
 #include "engine/result_store.h"
 
 namespace plinth {
 namespace {
-
-// set by SIGTERM and SIGINT while a sweep runs: the sweep commits what finished and stops
-std::atomic<bool> stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void request_stop(int) { stop_requested.store(true); }
-
-// SIGTERM and SIGINT ask the sweep to stop while this lives; the old handlers come back after
-class StopOnSignals {
- public:
-  StopOnSignals() {
-    struct sigaction action {};
-    action.sa_handler = request_stop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGTERM, &action, &old_term_);
-    sigaction(SIGINT, &action, &old_int_);
-  }
-  ~StopOnSignals() {
-    sigaction(SIGTERM, &old_term_, nullptr);
-    sigaction(SIGINT, &old_int_, nullptr);
-  }
-  StopOnSignals(const StopOnSignals&) = delete;
-  StopOnSignals& operator=(const StopOnSignals&) = delete;
-
- private:
-  struct sigaction old_term_ {
-  }, old_int_{};
-};
 
 // what a stopped sweep says, and its exit code (128 + SIGTERM, as a terminated process's)
 int stopped_exit(const SweepSummary& s, const std::string& db) {
@@ -60,7 +33,7 @@ int stopped_exit(const SweepSummary& s, const std::string& db) {
                "rerun the same command to resume\n",
                static_cast<long long>(s.ran), db.c_str(),
                static_cast<long long>(s.jobs - s.skipped - s.ran));
-  return 128 + SIGTERM;
+  return kStoppedExit;
 }
 
 }  // namespace
