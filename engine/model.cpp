@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "engine/model.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -169,6 +172,36 @@ Model load_scene(const std::vector<ScenePart>& parts, const std::string& name,
   return build_model(std::move(soup), name, options);
 }
 
+namespace {
+// a size in KiB below 10 MiB, in MiB below 10 GiB, else in GiB
+std::string size_text(int64_t bytes) {
+  char text[32];
+  if (bytes < (int64_t(10) << 20)) {
+    std::snprintf(text, sizeof text, "%lld KiB", static_cast<long long>((bytes + 1023) >> 10));
+  } else if (bytes < (int64_t(10) << 30)) {
+    std::snprintf(text, sizeof text, "%lld MiB",
+                  static_cast<long long>((bytes + (1 << 20) - 1) >> 20));
+  } else {
+    std::snprintf(text, sizeof text, "%.1f GiB", double(bytes) / double(int64_t(1) << 30));
+  }
+  return text;
+}
+}  // namespace
+
+int64_t model_memory_estimate(int64_t triangles) { return 1500 * std::max<int64_t>(triangles, 0); }
+
+int64_t model_memory_limit(const LoadOptions& options) {
+  if (options.max_memory > 0) {
+    return options.max_memory;
+  }
+  // three quarters of the machine's memory
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) {
+    return std::numeric_limits<int64_t>::max();
+  }
+  return int64_t(pages) / 4 * 3 * int64_t(page);
+}
+
 Model build_model(Soup soup, const std::string& source, const LoadOptions& options) {
   Model model;
   model.source = source;
@@ -195,6 +228,12 @@ Model build_model(Soup soup, const std::string& source, const LoadOptions& optio
     throw InputError(source, "has " + std::to_string(triangles) +
                                  " triangles, more than the limit of " +
                                  std::to_string(options.max_triangles) + " (--max-triangles)");
+  }
+  if (const int64_t need = model_memory_estimate(triangles), cap = model_memory_limit(options);
+      need > cap) {
+    throw InputError(source, "has " + std::to_string(triangles) + " triangles, which need about " +
+                                 size_text(need) + ", more than the limit of " + size_text(cap) +
+                                 " (--max-memory)");
   }
 
   // scale factor: given, or fitting the longest side of the bounding box

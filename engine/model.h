@@ -40,7 +40,19 @@ struct LoadOptions {
   /// naming the file, before any repair (files are capped at 4 GiB before they are read).
   int64_t max_triangles = 50'000'000;
   int64_t max_vertices = 50'000'000;
+  /// A model whose model_memory_estimate is over this many bytes is an error naming the file,
+  /// before any repair; 0: three quarters of the machine's physical memory.
+  int64_t max_memory = 0;
 };
+
+/// Bytes plinth needs at most to repair, cluster and prepare for placement a model of this
+/// many triangles: 1,500 per triangle, above the peak resident memory measured for the whole
+/// pipeline (a sweep's load, clustering, placement model and a query) on the TUM kitchen (1,340
+/// per triangle, 95k triangles) and a 640 x 480 stereo capture (920, 410k triangles).
+int64_t model_memory_estimate(int64_t triangles);
+
+/// The memory cap `options` set (max_memory, or three quarters of physical memory when 0).
+int64_t model_memory_limit(const LoadOptions& options);
 
 /// Default weld tolerance relative to the bounding-box diagonal.
 inline constexpr double kRelativeWeldTolerance = 1e-6;

@@ -472,8 +472,19 @@ RobotSetup read_robot(const SpecReader& r, const YAML::Node& node) {
 
 // the options every model is loaded with
 LoadOptions read_load(const SpecReader& r, const YAML::Node& node) {
-  r.keys(node, "load", {"weld_tolerance", "parts", "strict"});
+  r.keys(node, "load",
+         {"weld_tolerance", "parts", "strict", "max_triangles", "max_vertices", "max_memory"});
   LoadOptions load;
+  if (node["max_triangles"]) {
+    load.max_triangles = r.whole(node["max_triangles"], "load.max_triangles", 1, int64_t(1) << 40);
+  }
+  if (node["max_vertices"]) {
+    load.max_vertices = r.whole(node["max_vertices"], "load.max_vertices", 1, int64_t(1) << 40);
+  }
+  if (node["max_memory"]) {
+    // GiB
+    load.max_memory = int64_t(r.positive(node["max_memory"], "load.max_memory") * double(1 << 30));
+  }
   if (node["weld_tolerance"]) {
     load.weld_tolerance = r.non_negative(node["weld_tolerance"], "load.weld_tolerance");
   }

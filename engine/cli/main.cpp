@@ -81,6 +81,11 @@ void add_load_options(CLI::App* cmd, plinth::LoadOptions& o, bool with_scale = t
                   "A model with more vertices is an error, before repair")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--max-memory", o.max_memory,
+                  "A model that needs more memory than this (such as 16G) is an error, before "
+                  "repair (1,500 bytes per triangle; default: 3/4 of the machine's memory)")
+      ->transform(CLI::AsSizeValue(false))
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--max-edge", o.grid.max_edge,
                   "Point clouds: drop grid triangles with an edge longer than this, metres")
       ->check(CLI::PositiveNumber)

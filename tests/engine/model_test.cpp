@@ -100,6 +100,28 @@ TEST(LoadModel, AModelPastTheSizeCapsIsAnErrorNamingIt) {
   EXPECT_EQ(load_model(quad, one).stats.triangles, 2);
 }
 
+TEST(LoadModel, AModelNeedingMoreMemoryThanTheCapIsAnErrorNamingIt) {
+  // the mug's 604 triangles need about 885 KiB
+  EXPECT_EQ(model_memory_estimate(604), 906000);
+  LoadOptions o;
+  o.max_memory = 512 << 10;
+  try {
+    load_model("gen:mug", o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "gen:mug");
+    EXPECT_NE(e.problem().find("604 triangles, which need about 885 KiB, more than the limit of "
+                               "512 KiB (--max-memory)"),
+              std::string::npos)
+        << e.problem();
+  }
+  o.max_memory = 906000;  // at the cap: loads
+  EXPECT_EQ(load_model("gen:mug", o).stats.triangles, 604);
+  // by default three quarters of the machine's memory: some GiB, and the mug loads
+  EXPECT_GT(model_memory_limit({}), int64_t(1) << 28);
+  EXPECT_EQ(load_model("gen:mug").stats.triangles, 604);
+}
+
 TEST(LoadModel, ScaleAndLongestSide) {
   const std::string path = test::write_file("cube.off", kCubeOff);
   LoadOptions o;

@@ -149,6 +149,19 @@ TEST(SweepSpecFile, NamesTooLongForAPathAreModelsThatFailToLoadNotCrashes) {
   }
 }
 
+TEST(SweepSpecFile, TheSizeCapsReachEveryModel) {
+  const SweepSpecFile file = parse_sweep_spec(
+      "objects: [gen:cube]\nenvironments: [gen:table]\n"
+      "load: {max_triangles: 1000, max_vertices: 500, max_memory: 0.5}\n",
+      "caps.yaml", test::temp_dir());
+  for (const auto* list : {&file.spec.objects, &file.spec.envs}) {
+    ASSERT_EQ(list->size(), 1u);
+    EXPECT_EQ(list->front().load.max_triangles, 1000);
+    EXPECT_EQ(list->front().load.max_vertices, 500);
+    EXPECT_EQ(list->front().load.max_memory, int64_t(1) << 29);
+  }
+}
+
 TEST(SweepSpecFile, UnknownKeysAndBadValuesNameTheKey) {
   const std::string minimal = "objects: [gen:cube]\nenvironments: [gen:table]\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
@@ -173,6 +186,8 @@ TEST(SweepSpecFile, UnknownKeysAndBadValuesNameTheKey) {
        "environments[0].clicks.grid: must be a positive number"},
       {minimal + "batch: 0\n", "batch: must be a whole number from 1"},
       {minimal + "load: {parts: glue}\n", "load.parts: must be merge or keep"},
+      {minimal + "load: {max_triangles: 0}\n", "load.max_triangles: must be a whole number from 1"},
+      {minimal + "load: {max_memory: -2}\n", "load.max_memory: must be a positive number"},
       {minimal + "output: {db: [a]}\n", "output.db: must be a text"},
       {minimal + "robot: {base: [0, 0, 0]}\n", "robot: needs urdf"},
       {minimal + "robot: {urdf: none.urdf}\n", "none.urdf"},
