@@ -4,8 +4,8 @@
 #   make build   build only (binary at build/plinth)
 #   make bench   build and run the benchmarks (results in build/bench-results/)
 #   make gate    the timing-regression gate; make bench-baseline updates its baseline
-#   make sanitize  ASan+UBSan build (clang, build-asan/): the tests it covers, the fuzz inputs
-#   make fuzz      the libFuzzer targets for FUZZ_SECONDS each (default 600) in build-asan/
+#   make sanitize  ASan+UBSan build (clang, build-asan/): the tests it covers (CI runs it)
+#   make fuzz      the libFuzzer targets for FUZZ_SECONDS each (default 600), built in build-fuzz/
 #   make tsan      TSan build (clang, build-tsan/): the tests of the parallel code
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
@@ -14,12 +14,21 @@ GENERATOR := $(shell command -v ninja >/dev/null 2>&1 && echo Ninja || echo "Uni
 
 SAN_DIR ?= build-asan
 TSAN_DIR ?= build-tsan
+FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 600
 FUZZERS := fuzz_load_model fuzz_read_pcd fuzz_sweep_spec fuzz_cache_entry
-CLANG := -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+CLANG := -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
+# sanitized tests: -O1 with line tables (cheaper to build than -O2 -g) and assertions on
+# (Eigen's index checks among them); the fuzzers: -O2, for inputs per second
+SAN_FLAGS := -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_C_FLAGS_SANITIZE="-O1 -gline-tables-only" \
+  -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -gline-tables-only"
+SAN_ENV := ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp \
+  UBSAN_OPTIONS=print_stacktrace=1
 # tests too slow under a sanitizer for CI, and what they cover is covered by others there:
-# the 10,000-pose reach check, the 200-model sweep, the demo, MPI, and the headless browser
-SAN_SKIP := ReachMap|SweepOfEveryPsbModel|Demo|Mpirun|Chromium|SharedDatasets|RealData
+# the 10,000-pose reach check, the 200-model sweep, the random kills (SQLite's durability, not
+# memory: the SIGTERM, full-disk and read-only runs stay), the demo, MPI, the headless browser
+# and the shared datasets' large models
+SAN_SKIP := ReachMap\.|SweepOfEveryPsbModel|SweepKilledAndResumed|Demo|Mpirun|Chromium|SharedDatasets|RealData
 # under TSan: the tests that run code on two threads, without the slowest reach map ones
 TSAN_SKIP := ReachMap.HoldsThePoses|ReachMap.BinsAndCoordinates|RealData
 
@@ -61,31 +70,33 @@ bench-baseline: deps
 	bench/gate.sh --build $(BUILD_DIR) --update
 
 $(SAN_DIR)/CMakeCache.txt:
-	cmake -S . -B $(SAN_DIR) -G "$(GENERATOR)" $(CLANG) -DPLINTH_SANITIZE=address,undefined \
-	  -DPLINTH_FUZZ=ON
+	cmake -S . -B $(SAN_DIR) -G "$(GENERATOR)" $(CLANG) $(SAN_FLAGS) \
+	  -DPLINTH_SANITIZE=address,undefined
 
 $(TSAN_DIR)/CMakeCache.txt:
-	cmake -S . -B $(TSAN_DIR) -G "$(GENERATOR)" $(CLANG) -DPLINTH_SANITIZE=thread
+	cmake -S . -B $(TSAN_DIR) -G "$(GENERATOR)" $(CLANG) $(SAN_FLAGS) -DPLINTH_SANITIZE=thread
 
-# ASan+UBSan: the tests of the readers, caches, stores, sweeps, CLI and kernels, then every fuzz
-# seed and regression input once
+$(FUZZ_DIR)/CMakeCache.txt:
+	cmake -S . -B $(FUZZ_DIR) -G "$(GENERATOR)" $(CLANG) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DPLINTH_SANITIZE=address,undefined -DPLINTH_FUZZ=ON
+
+# ASan+UBSan: the tests of the readers, caches, stores, sweeps, CLI and kernels (the fuzzers'
+# regression inputs among them)
 sanitize: deps
 	@$(MAKE) --no-print-directory $(SAN_DIR)/CMakeCache.txt
-	cmake --build $(SAN_DIR) -j $(JOBS) --target plinth plinth_tests plinth_fuzz_seeds $(FUZZERS)
-	cd $(SAN_DIR) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --output-on-failure -j $(JOBS) -E '$(SAN_SKIP)'
-	tests/fuzz/run.sh --build $(SAN_DIR) --replay
+	cmake --build $(SAN_DIR) -j $(JOBS) --target plinth plinth_tests
+	cd $(SAN_DIR) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E '$(SAN_SKIP)'
 
 fuzz: deps
-	@$(MAKE) --no-print-directory $(SAN_DIR)/CMakeCache.txt
-	cmake --build $(SAN_DIR) -j $(JOBS) --target plinth_fuzz_seeds $(FUZZERS)
-	tests/fuzz/run.sh --build $(SAN_DIR) --seconds $(FUZZ_SECONDS)
+	@$(MAKE) --no-print-directory $(FUZZ_DIR)/CMakeCache.txt
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target plinth_fuzz_seeds $(FUZZERS)
+	tests/fuzz/run.sh --build $(FUZZ_DIR) --seconds $(FUZZ_SECONDS)
 
 tsan: deps
 	@$(MAKE) --no-print-directory $(TSAN_DIR)/CMakeCache.txt
 	cmake --build $(TSAN_DIR) -j $(JOBS) --target plinth plinth_tests
-	cd $(TSAN_DIR) && TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" \
+	cd $(TSAN_DIR) && TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/sanitizers/tsan.supp" \
 	  ctest --output-on-failure -j $(JOBS) -E '$(TSAN_SKIP)'
 
 clean:
-	rm -rf $(BUILD_DIR) $(SAN_DIR) $(TSAN_DIR)
+	rm -rf $(BUILD_DIR) $(SAN_DIR) $(TSAN_DIR) $(FUZZ_DIR)

@@ -47,6 +47,7 @@ set(PLINTH_TEST_SOURCES
   kernels/mesh_integrals_test.cpp
   kernels/min_area_rectangle_test.cpp
   kernels/orient_faces_test.cpp
+  kernels/parallel_for_test.cpp
   kernels/planar_clusters_test.cpp
   kernels/plane_fit_test.cpp
   kernels/ray_scene_test.cpp
@@ -69,6 +70,7 @@ set(PLINTH_TSAN_TEST_SOURCES
   engine/placement_test.cpp
   engine/sweep_test.cpp
   kernels/convex_decomposition_test.cpp
+  kernels/parallel_for_test.cpp
   kernels/planar_clusters_test.cpp
   kernels/reach_map_test.cpp
 )

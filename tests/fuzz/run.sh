@@ -11,7 +11,7 @@
 # input once instead (what CI does). Default targets: all four.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-build=build-asan
+build=build-fuzz
 seconds=600
 jobs=$(nproc)
 replay=0
@@ -45,6 +45,7 @@ rm -rf "$root/seeds"
 "$build/plinth_fuzz_seeds" "$root/seeds"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/../sanitizers/lsan.supp}"
 
 # one target: replayed once, or fuzzed for the set time; its log in findings/TARGET.log
 run_target() {

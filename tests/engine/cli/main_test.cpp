@@ -936,6 +936,31 @@ TEST(Cli, HeatmapWritesBothMapsAtTheRequestedSizeAndItsGrid) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/why.png"));
 }
 
+// SIGTERM stops a heatmap: exit 143, no picture or JSON of part of the cells, no temporary
+// store left behind; with --db the cells placed so far are committed for a rerun
+TEST(Cli, HeatmapStoppedBySigtermWritesNothingHalfDone) {
+  const std::filesystem::path dir = test::temp_dir(), tmp = dir / "tmp";
+  std::filesystem::create_directories(tmp);
+  const std::string png = (dir / "map.png").string(), json = (dir / "map.json").string();
+  const std::string args = "heatmap --object gen:mug --env gen:table --resolution 0.004 --png " +
+                           png + " --json " + json;
+  const std::string term = "TMPDIR=" + tmp.string() + " timeout --preserve-status -s TERM 3 ";
+  const CliRun r = plinth(args, term);
+  ASSERT_EQ(r.code, 143) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("heatmap stopped by a signal: nothing written"));
+  EXPECT_FALSE(std::filesystem::exists(png));
+  EXPECT_FALSE(std::filesystem::exists(json));
+  EXPECT_TRUE(std::filesystem::is_empty(tmp));
+  const std::string db = (dir / "cells.db").string();
+  const CliRun kept = plinth(args + " --db " + db, term);
+  ASSERT_EQ(kept.code, 143) << kept.err;
+  EXPECT_THAT(kept.err, HasSubstr("committed to " + db + ": rerun the same command to resume"));
+  EXPECT_FALSE(std::filesystem::exists(png));
+  // as many cells in the store as it says it committed
+  EXPECT_THAT(kept.err, HasSubstr("; " + std::to_string(store_rows(db).size()) +
+                                  " cells of this run committed"));
+}
+
 TEST(Cli, HeatmapBadInputExitsTwoAndWritesNothing) {
   const std::string dir = test::temp_dir().string();
   const std::string png = dir + "/bad.png";
