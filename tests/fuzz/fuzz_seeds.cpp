@@ -28,11 +28,7 @@ namespace {
 enum Format : char { kOff = 0, kPly = 1, kObj = 2, kStl = 3 };
 
 void put(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-  if (!out) {
-    throw std::runtime_error("cannot write " + path.string());
-  }
+  write_file_atomically(path.string(), bytes);
 }
 
 // a file's bytes, empty ones too

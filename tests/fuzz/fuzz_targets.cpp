@@ -5,13 +5,13 @@
 
 #include <Eigen/Geometry>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <stdexcept>
 
 #include "engine/cluster_cache.h"
 #include "engine/clusters.h"
 #include "engine/error.h"
+#include "engine/file_bytes.h"
 #include "engine/model.h"
 #include "engine/placement.h"
 #include "engine/reach_map_file.h"
@@ -42,14 +42,9 @@ const fs::path& scratch() {
 
 // `bytes` as the file `name` in the scratch folder (replacing what was there)
 std::string write_input(const std::string& name, std::string_view bytes) {
-  const fs::path path = scratch() / name;
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-  out.close();
-  if (!out) {
-    throw std::runtime_error("cannot write the fuzz input " + path.string());
-  }
-  return path.string();
+  const std::string path = (scratch() / name).string();
+  write_file_atomically(path, std::string(bytes));
+  return path;
 }
 
 // the rule an InputError breaks, if any: it must name a file and say what is wrong
