@@ -53,15 +53,20 @@ struct JobRef {
   int32_t object, env, click;
 };
 
+// a hash as 16 hex digits
+std::string hex16(uint64_t h) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
 // a mesh's hash as 16 hex digits: positions and indices
 std::string mesh_hash_hex(const Mesh& mesh) {
   Fnv f;
   f.add(uint64_t(mesh.V.rows()));
   f.add(mesh.V.data(), size_t(mesh.V.size()) * sizeof(double));
   f.add(mesh.F.data(), size_t(mesh.F.size()) * sizeof(int32_t));
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
-  return hex;
+  return hex16(f.h);
 }
 
 // the fingerprint of a sweep: its models' sources, its environments' meshes (their clicks
@@ -141,9 +146,7 @@ std::string fingerprint(const SweepSpec& spec,
     f.add(r.preplace_lift);
     f.add(uint8_t(r.map != nullptr));
   }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
-  return hex;
+  return hex16(f.h);
 }
 
 // before a store holding this sweep is bound again: an environment that loaded when its jobs
