@@ -37,8 +37,11 @@ TSAN_SKIP := ReachMap.HoldsThePoses|ReachMap.BinsAndCoordinates|RealData
 deps:
 	@.ci/install-deps
 
+# (a failed configure, say before `make deps`, leaves a cache behind: drop it, so that the next
+# run configures again instead of failing to find the build files)
 $(BUILD_DIR)/CMakeCache.txt:
-	cmake -S . -B $(BUILD_DIR) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+	cmake -S . -B $(BUILD_DIR) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) || \
+	  { rm -f $(BUILD_DIR)/CMakeCache.txt; exit 1; }
 
 configure: $(BUILD_DIR)/CMakeCache.txt
 
@@ -71,14 +74,16 @@ bench-baseline: deps
 
 $(SAN_DIR)/CMakeCache.txt:
 	cmake -S . -B $(SAN_DIR) -G "$(GENERATOR)" $(CLANG) $(SAN_FLAGS) \
-	  -DPLINTH_SANITIZE=address,undefined
+	  -DPLINTH_SANITIZE=address,undefined || { rm -f $(SAN_DIR)/CMakeCache.txt; exit 1; }
 
 $(TSAN_DIR)/CMakeCache.txt:
-	cmake -S . -B $(TSAN_DIR) -G "$(GENERATOR)" $(CLANG) $(SAN_FLAGS) -DPLINTH_SANITIZE=thread
+	cmake -S . -B $(TSAN_DIR) -G "$(GENERATOR)" $(CLANG) $(SAN_FLAGS) -DPLINTH_SANITIZE=thread || \
+	  { rm -f $(TSAN_DIR)/CMakeCache.txt; exit 1; }
 
 $(FUZZ_DIR)/CMakeCache.txt:
 	cmake -S . -B $(FUZZ_DIR) -G "$(GENERATOR)" $(CLANG) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DPLINTH_SANITIZE=address,undefined -DPLINTH_FUZZ=ON
+	  -DPLINTH_SANITIZE=address,undefined -DPLINTH_FUZZ=ON || \
+	  { rm -f $(FUZZ_DIR)/CMakeCache.txt; exit 1; }
 
 # ASan+UBSan: the tests of the readers, caches, stores, sweeps, CLI and kernels (the fuzzers'
 # regression inputs among them)
