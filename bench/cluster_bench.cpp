@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Planar clustering (kernels/planar_clusters) on the models of bench/models.bench, warm: the
 // mesh is loaded and repaired once, each iteration builds the face adjacency and clusters.
-// Counters: triangles/s, clusters, and the share of merge tests that needed a member scan.
+// Counters: triangles/s, clusters, and per merge made: the merge tests that needed a member
+// scan (scans), the queue entries taken (pops) and the plane fits (fits).
 // Each at 1 and 2 threads (wall time: the parts run at once).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -33,6 +34,8 @@ void BM_PlanarClusters(benchmark::State& state, const BenchModel* b) {
   state.counters["max_slab_mm"] = bounds.max_slab * 1e3;
   state.counters["max_angle_deg"] = bounds.max_angle * 180 / M_PI;
   state.counters["scans"] = double(c.exact_checks) / double(std::max<int64_t>(1, c.merges));
+  state.counters["pops"] = double(c.queue_pops) / double(std::max<int64_t>(1, c.merges));
+  state.counters["fits"] = double(c.fits) / double(std::max<int64_t>(1, c.merges));
 }
 
 // CGAL's VSA with as many proxies as plinth makes clusters, one thread (it is serial)

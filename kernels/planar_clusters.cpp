@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <queue>
-#include <unordered_map>
 
 #include "kernels/parallel_for.h"
 #include "kernels/spatial_partition.h"
@@ -152,6 +152,75 @@ double smallest_eigenvalue_lower_bound(const Eigen::Matrix3d& C) {
   }
   return std::max(0.0, x);
 }
+
+// what the merging knows of a cluster pair: both clusters' versions when it last looked, and
+// the key the pair then went back into the queue at (infinity: refused)
+struct PairState {
+  uint64_t versions = 0;
+  double key = 0;
+};
+
+// pair states by pair key (lower id << 32 | higher id, never 0: the ids differ), open
+// addressing with linear probing: the merging looks one up at every queue pop
+class PairStates {
+ public:
+  explicit PairStates(size_t expected) {
+    size_t capacity = 64;
+    while (capacity < 2 * expected) {
+      capacity *= 2;
+    }
+    keys_.assign(capacity, 0);
+    states_.resize(capacity);
+  }
+
+  // the state of a pair, or null
+  const PairState* find(uint64_t key) const {
+    for (size_t i = slot(key);; i = (i + 1) & (keys_.size() - 1)) {
+      if (keys_[i] == key) {
+        return &states_[i];
+      }
+      if (keys_[i] == 0) {
+        return nullptr;
+      }
+    }
+  }
+
+  // set the state of a pair
+  void set(uint64_t key, const PairState& state) {
+    if (2 * (size_ + 1) > keys_.size()) {
+      grow();
+    }
+    size_t i = slot(key);
+    while (keys_[i] != 0 && keys_[i] != key) {
+      i = (i + 1) & (keys_.size() - 1);
+    }
+    if (keys_[i] == 0) {
+      keys_[i] = key;
+      ++size_;
+    }
+    states_[i] = state;
+  }
+
+ private:
+  size_t slot(uint64_t key) const {
+    return size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & (keys_.size() - 1);
+  }
+  void grow() {
+    std::vector<uint64_t> keys = std::move(keys_);
+    std::vector<PairState> states = std::move(states_);
+    keys_.assign(2 * keys.size(), 0);
+    states_.assign(2 * keys.size(), {});
+    size_ = 0;
+    for (size_t i = 0; i < keys.size(); ++i) {
+      if (keys[i] != 0) {
+        set(keys[i], states[i]);
+      }
+    }
+  }
+  std::vector<uint64_t> keys_;
+  std::vector<PairState> states_;
+  size_t size_ = 0;
+};
 
 struct Entry {
   double cost;
@@ -316,9 +385,10 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue(std::greater<Entry>(),
                                                                               std::move(entries));
 
-    // refused pairs, with both clusters' versions then: the same pair is met again through
-    // each dual edge of a shared border, and need not be fitted again until one side has grown
-    std::unordered_map<uint64_t, uint64_t> refused;
+    // refused and re-keyed pairs, with both clusters' versions then: the same pair is met
+    // again through each dual edge of a shared border, and needs neither a fit while refused
+    // nor another entry while one with a higher key waits for it, until one side has grown
+    PairStates known(pairs.size() / 4);
 
     // merge cheapest first, re-keying stale entries
     while (!queue.empty()) {
@@ -332,11 +402,18 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       }
       const int32_t lo_id = std::min(a, b);
       const int32_t hi_id = std::max(a, b);
-      const auto seen = refused.find(pair_key(lo_id, hi_id));
-      if (seen != refused.end() && seen->second == versions(lo_id, hi_id)) {
+      const PairState* seen = known.find(pair_key(lo_id, hi_id));
+      if (seen && seen->versions == versions(lo_id, hi_id) && e.cost < seen->key) {
         continue;
       }
-      auto refuse = [&] { refused[pair_key(lo_id, hi_id)] = versions(lo_id, hi_id); };
+      auto refuse = [&] {
+        known.set(pair_key(lo_id, hi_id),
+                  {versions(lo_id, hi_id), std::numeric_limits<double>::infinity()});
+      };
+      auto requeue = [&](double key) {
+        queue.push({key, lo_id, hi_id});
+        known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), key});
+      };
       Cluster& A = clusters[size_t(lo_id)];
       Cluster& B = clusters[size_t(hi_id)];
 
@@ -345,7 +422,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       if (!queue.empty()) {
         const double lb = cost_lower_bound(A, B);
         if (lb > e.cost && lb > queue.top().cost) {
-          queue.push({lb, lo_id, hi_id});
+          requeue(lb);
           continue;
         }
       }
@@ -354,7 +431,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
       // (every other entry's true cost is at least its key, so this one is still the cheapest)
       if (m.cost > e.cost && !queue.empty() && m.cost > queue.top().cost) {
-        queue.push({m.cost, std::min(a, b), std::max(a, b)});
+        requeue(m.cost);
         continue;
       }
 
