@@ -7,8 +7,8 @@
 #include <limits>
 
 #include "kernels/convex_hull_2d.h"
-#include "kernels/convex_hull_3d.h"
 #include "kernels/polygon_margin.h"
+#include "kernels/upper_hull_facet.h"
 
 namespace plinth {
 namespace {
@@ -29,17 +29,6 @@ SettledSupport deepest(std::span<const Eigen::Vector3d> points, double tolerance
   return s;
 }
 
-// whether g lies in the triangle abc (projected on xy), edges included
-bool in_triangle(const Eigen::Vector2d& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                 const Eigen::Vector2d& c) {
-  const auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() * v.y() - u.y() * v.x();
-  };
-  const double d1 = cross(b - a, g - a), d2 = cross(c - b, g - b), d3 = cross(a - c, g - c);
-  const bool neg = d1 < 0 || d2 < 0 || d3<0, pos = d1> 0 || d2 > 0 || d3 > 0;
-  return !(neg && pos);
-}
-
 }  // namespace
 
 SettledSupport settle_support(std::span<const Eigen::Vector3d> points, const Eigen::Vector2d& g,
@@ -57,101 +46,55 @@ SettledSupport settle_support(std::span<const Eigen::Vector3d> points, const Eig
     return deepest(points, tolerance, true);
   }
 
-  // the upper hull's facet above g
-  MatX3d P(Eigen::Index(points.size()), 3);
+  // the upper hull's facet above g (none: g beyond the points' hull, or the points on a line)
+  const std::optional<UpperFacet> facet = upper_hull_facet(points, g);
+  if (!facet) {
+    return deepest(points, tolerance, false);
+  }
+  const Eigen::Vector3d& a = points[size_t(facet->corners[0])];
+  const Eigen::Vector3d& n = facet->normal;
+  // the rest plane: every point whose depth comes within tolerance of it there
+  SettledSupport s;
+  s.over = true;
+  s.tilt = std::acos(std::min(1.0, n.z()));
+  std::vector<double> above(points.size());
+  std::vector<char> in(points.size(), 0);
   for (size_t k = 0; k < points.size(); ++k) {
-    P.row(Eigen::Index(k)) = points[k].transpose();
+    const Eigen::Vector3d& p = points[k];
+    above[k] = a.z() - (n.x() * (p.x() - a.x()) + n.y() * (p.y() - a.y())) / n.z() - p.z();
+    in[k] = above[k] <= tolerance ? 1 : 0;
   }
-  MatX3i H = convex_hull_3d(P);
-  const bool coplanar = H.rows() == 0;
-  if (coplanar) {
-    // all on one tilted plane (or line): that plane through three points spanning it, if any
-    const Eigen::Index a = 0;
-    Eigen::Index b = 0;
-    for (Eigen::Index k = 1; k < P.rows(); ++k) {
-      if ((P.row(k) - P.row(a)).head<2>().norm() > (P.row(b) - P.row(a)).head<2>().norm()) {
-        b = k;
-      }
-    }
-    Eigen::Index c = -1;
-    double best = 0;
-    for (Eigen::Index k = 0; k < P.rows(); ++k) {
-      const Eigen::Vector2d u = (P.row(b) - P.row(a)).head<2>(),
-                            v = (P.row(k) - P.row(a)).head<2>();
-      const double area = std::abs(u.x() * v.y() - u.y() * v.x());
-      if (area > best) {
-        best = area;
-        c = k;
-      }
-    }
-    if (c < 0) {
-      return deepest(points, tolerance, false);
-    }
-    // both windings, so that one triangle faces up
-    H.resize(2, 3);
-    H << int32_t(a), int32_t(b), int32_t(c), int32_t(a), int32_t(c), int32_t(b);
-    const std::vector<Eigen::Vector2d> hull = [&] {
-      std::vector<Eigen::Vector2d> xy;
-      for (const Eigen::Vector3d& p : points) {
-        xy.push_back(p.head<2>());
-      }
-      return convex_hull_2d(std::move(xy));
-    }();
-    if (convex_polygon_margin(hull, g) < 0) {
-      return deepest(points, tolerance, false);
-    }
-  }
-  for (Eigen::Index t = 0; t < H.rows(); ++t) {
-    const Eigen::Vector3d a = P.row(H(t, 0)), b = P.row(H(t, 1)), c = P.row(H(t, 2));
-    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
-    if (!(n.z() > 1e-9) || (!coplanar && !in_triangle(g, a.head<2>(), b.head<2>(), c.head<2>()))) {
-      continue;
-    }
-    // the rest plane: every point whose depth comes within tolerance of it there
-    SettledSupport s;
-    s.over = true;
-    s.tilt = std::acos(std::min(1.0, n.z()));
-    std::vector<double> above(points.size());
-    std::vector<char> in(points.size(), 0);
-    for (size_t k = 0; k < points.size(); ++k) {
-      const Eigen::Vector3d& p = points[k];
-      above[k] = a.z() - (n.x() * (p.x() - a.x()) + n.y() * (p.y() - a.y())) / n.z() - p.z();
-      in[k] = above[k] <= tolerance ? 1 : 0;
-    }
-    // and the points it meets when rocking by at most max_rock off the support's edge: a
-    // scanned rim a hair off the plane catches it at once
-    const double rock = std::tan(max_rock);
-    for (int pass = 0; pass < 4 && rock > 0; ++pass) {
-      std::vector<Eigen::Vector2d> support;
-      for (size_t k = 0; k < points.size(); ++k) {
-        if (in[k]) {
-          support.push_back(points[k].head<2>());
-        }
-      }
-      const std::vector<Eigen::Vector2d> hull = convex_hull_2d(std::move(support));
-      bool grew = false;
-      for (size_t k = 0; k < points.size(); ++k) {
-        if (!in[k]) {
-          const double d = std::max(0.0, -convex_polygon_margin(hull, points[k].head<2>()));
-          if (above[k] <= tolerance + d * rock) {
-            in[k] = 1;
-            grew = true;
-          }
-        }
-      }
-      if (!grew) {
-        break;
-      }
-    }
+  // and the points it meets when rocking by at most max_rock off the support's edge: a
+  // scanned rim a hair off the plane catches it at once
+  const double rock = std::tan(max_rock);
+  for (int pass = 0; pass < 4 && rock > 0; ++pass) {
+    std::vector<Eigen::Vector2d> support;
     for (size_t k = 0; k < points.size(); ++k) {
       if (in[k]) {
-        s.points.push_back(int32_t(k));
+        support.push_back(points[k].head<2>());
       }
     }
-    return s;
+    const std::vector<Eigen::Vector2d> hull = convex_hull_2d(std::move(support));
+    bool grew = false;
+    for (size_t k = 0; k < points.size(); ++k) {
+      if (!in[k]) {
+        const double d = std::max(0.0, -convex_polygon_margin(hull, points[k].head<2>()));
+        if (above[k] <= tolerance + d * rock) {
+          in[k] = 1;
+          grew = true;
+        }
+      }
+    }
+    if (!grew) {
+      break;
+    }
   }
-  // g beyond the points' hull (or the points on one line)
-  return deepest(points, tolerance, false);
+  for (size_t k = 0; k < points.size(); ++k) {
+    if (in[k]) {
+      s.points.push_back(int32_t(k));
+    }
+  }
+  return s;
 }
 
 }  // namespace plinth
