@@ -324,6 +324,7 @@ struct RaySample {
   Eigen::Vector2d p_E;      // in the environment cluster's plane coordinates (u, w about CoG)
   bool from_object;         // one of the object cluster's own samples
   bool object_known;        // the object's surface there is known without a ray (a cluster's)
+  bool cast_up = false;     // an upward ray was cast (the object may be there)
   bool hit_env = false;     // the downward ray met the environment within the window
   bool hit_object = false;  // the upward ray met the object (known for object samples)
   bool on_env = false;      // ... and its first hit is the environment cluster
@@ -344,15 +345,34 @@ Eigen::Isometry3d candidate_pose(const Cluster& o, const Eigen::Vector3d& n_E, c
   return X_WO;
 }
 
+// the hull of the object's surface within half_width of contact candidate c's plane
+// (PlacementModel::slab_hull), posed at X_WO, in the environment cluster's coordinates,
+// counter-clockwise
+std::vector<Eigen::Vector2d> slab_region(const PlacementModel& object, int32_t c, const Cluster& e,
+                                         const Eigen::Isometry3d& X_WO, double half_width) {
+  const PlaneFrame plane_c = object.plane(c);
+  std::vector<Eigen::Vector2d> region;
+  for (const Eigen::Vector2d& uw : object.slab_hull(c, half_width)) {
+    const Eigen::Vector3d d =
+        X_WO * (plane_c.origin + uw.x() * plane_c.u + uw.y() * plane_c.w) - e.p_MC;
+    region.emplace_back(d.dot(e.u_M), d.dot(e.w_M));
+  }
+  // (the object's plane faces the environment's: the hull turns the other way round there)
+  std::reverse(region.begin(), region.end());
+  return region;
+}
+
 // the ray samples of one candidate at X_WO: points of the common plane in the environment
 // cluster's coordinates, each cast down onto the environment and, where the object's surface
 // there is not known, up onto the object, within ray_window of the plane; `counter` counts the
-// rays cast
+// rays cast. An upward ray can only meet the object's surface within the window, whose hull
+// on the plane is `slab_region`: outside that hull's box no upward ray is cast (it would miss)
 class CandidateRays {
  public:
   CandidateRays(const PlacementModel& object, const PlacementModel& env, const Cluster& o,
                 const Cluster& e, bool facet, const Eigen::Isometry3d& X_WO,
-                const PlacementOptions& options, int64_t& counter)
+                const PlacementOptions& options, const std::vector<Eigen::Vector2d>& slab_region,
+                int64_t& counter)
       : object_(object),
         env_(env),
         o_(o),
@@ -363,7 +383,16 @@ class CandidateRays {
         options_(options),
         h_(options.ray_window),
         cos_coplanar_(std::cos(options.coplanar_angle)),
-        counter_(counter) {}
+        counter_(counter) {
+    // (widened by a micrometre: the rays are cast in single precision)
+    for (const Eigen::Vector2d& q : slab_region) {
+      region_box_.extend(q);
+    }
+    if (!region_box_.isEmpty()) {
+      region_box_.min().array() -= 1e-6;
+      region_box_.max().array() += 1e-6;
+    }
+  }
 
   std::vector<RaySample> samples;
 
@@ -378,7 +407,8 @@ class CandidateRays {
       const Eigen::Vector2d& p = samples[k].p_E;
       const Eigen::Vector3d p_W = e_.p_MC + p.x() * e_.u_M + p.y() * e_.w_M;
       down_.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
-      if (!samples[k].object_known) {
+      samples[k].cast_up = !samples[k].object_known && region_box_.contains(p);
+      if (samples[k].cast_up) {
         upward_.push_back({(X_OW_ * (p_W - h * n_E)).cast<float>(),
                            (X_OW_.linear() * n_E).cast<float>(), float(2 * h)});
       }
@@ -403,7 +433,7 @@ class CandidateRays {
                    (std::abs(r.z_env) <= options_.coplanar_slab &&
                     env_.face_normal(dh.face).dot(n_E) >= cos_coplanar_);
       }
-      if (!r.object_known) {
+      if (r.cast_up) {
         const RayScene::BatchHit& uh = up_hits_[u++];
         if (uh.face >= 0) {
           r.hit_object = true;
@@ -429,25 +459,15 @@ class CandidateRays {
   int64_t& counter_;
   std::vector<RayScene::Ray> down_, upward_;
   std::vector<RayScene::BatchHit> down_hits_, up_hits_;
+  Eigen::AlignedBox2d region_box_;
 };
 
-// whether a rest (or a convex cluster's hang) of candidate c at X_WO may stand, judged before
-// any ray: its support lies within the object's surface near the common plane (slab_hull), so a
-// gravity line (meeting the plane at q_E, the CoG t above it) that misses that region's hull by
-// the margin a rest needs, or by the tipping angle, cannot stand, whatever the rays find
-bool may_stand(const PlacementModel& object, const Candidate& c, const Cluster& e,
-               const Eigen::Isometry3d& X_WO, const Eigen::Vector2d& q_E, double t,
+// whether a rest (or a convex cluster's hang) of a candidate may stand, judged before any ray:
+// its support lies within the object's surface near the common plane (`region`, slab_region),
+// so a gravity line (meeting the plane at q_E, the CoG t above it) that misses that region's
+// hull by the margin a rest needs, or by the tipping angle, cannot stand, whatever the rays find
+bool may_stand(const std::vector<Eigen::Vector2d>& region, const Eigen::Vector2d& q_E, double t,
                const PlacementOptions& options) {
-  // the region in the environment cluster's coordinates
-  const PlaneFrame plane_c = object.plane(c.object_cluster);
-  std::vector<Eigen::Vector2d> region;
-  for (const Eigen::Vector2d& uw : object.slab_hull(c.object_cluster, options.ray_window)) {
-    const Eigen::Vector3d d =
-        X_WO * (plane_c.origin + uw.x() * plane_c.u + uw.y() * plane_c.w) - e.p_MC;
-    region.emplace_back(d.dot(e.u_M), d.dot(e.w_M));
-  }
-  // (the object's plane faces the environment's: the hull turns the other way round there)
-  std::reverse(region.begin(), region.end());
   constexpr double kSlack = 1e-6;  // metres: rounding between this bound and the rays'
   const double bound = convex_polygon_margin(region, q_E) + kSlack;
   return !(bound < options.min_margin - 1e-9 ||
@@ -681,15 +701,17 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const Eigen::Vector2d q_E(d_Q.dot(e.u_M), d_Q.dot(e.w_M));
 
   // stability, bounded before any ray (a hook is judged later)
+  const std::vector<Eigen::Vector2d> region =
+      slab_region(object, c.object_cluster, e, X_WO, options.ray_window);
   if (options.stability_bound && (t >= 0 || o.convexity == Convexity::kConvex) &&
-      !may_stand(object, c, e, X_WO, q_E, t, options)) {
+      !may_stand(region, q_E, t, options)) {
     out.rejected_by = PlacementTest::kStability;
     return out;
   }
 
   // the object cluster's samples on the common plane, in the environment cluster's coordinates
   const bool facet = object.is_hull_facet(c.object_cluster);
-  CandidateRays rays(object, env, o, e, facet, X_WO, options, out.rays);
+  CandidateRays rays(object, env, o, e, facet, X_WO, options, region, out.rays);
   std::vector<RaySample>& samples = rays.samples;
   const std::vector<SurfaceSample>& object_samples = object.samples(c.object_cluster);
   samples.reserve(object_samples.size() + 256);
