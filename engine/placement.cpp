@@ -75,6 +75,8 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
   }
 
   const size_t nc = clusters_.clusters.size();
+  raster_once_ = std::make_unique<std::once_flag[]>(nc);
+  rasters_.resize(nc);
   sample_once_ = std::make_unique<std::once_flag[]>(nc);
   samples_.resize(nc);
   clearance_.resize(nc);
@@ -203,6 +205,20 @@ std::vector<Eigen::Vector2d> PlacementModel::slab_hull(int32_t c, double half_wi
   return hull;
 }
 
+const SupportRaster* PlacementModel::support_raster(int32_t c, double half_width) const {
+  // kept for one half-width
+  double kept = -1;
+  raster_half_width_.compare_exchange_strong(kept, half_width);
+  if (raster_half_width_.load() != half_width) {
+    return nullptr;
+  }
+  std::call_once(raster_once_[size_t(c)], [&] {
+    rasters_[size_t(c)] = std::make_unique<SupportRaster>(build_support_raster(
+        model_.mesh.V, model_.mesh.F, plane(c), clusters_.clusters[size_t(c)].faces, half_width));
+  });
+  return rasters_[size_t(c)].get();
+}
+
 bool PlacementModel::inside_solid(const Eigen::Vector3d& p) const {
   if (std::none_of(face_closed_.begin(), face_closed_.end(), [](uint8_t c) { return c != 0; })) {
     return false;
@@ -325,6 +341,7 @@ struct RaySample {
   bool from_object;         // one of the object cluster's own samples
   bool object_known;        // the object's surface there is known without a ray (a cluster's)
   bool cast_up = false;     // an upward ray was cast (the object may be there)
+  bool cast_down = false;   // a downward ray was cast (the support raster did not decide)
   bool hit_env = false;     // the downward ray met the environment within the window
   bool hit_object = false;  // the upward ray met the object (known for object samples)
   bool on_env = false;      // ... and its first hit is the environment cluster
@@ -383,6 +400,7 @@ class CandidateRays {
         options_(options),
         h_(options.ray_window),
         cos_coplanar_(std::cos(options.coplanar_angle)),
+        raster_(env.support_raster(e.id, options.ray_window)),
         counter_(counter) {
     // (widened by a micrometre: the rays are cast in single precision)
     for (const Eigen::Vector2d& q : slab_region) {
@@ -406,7 +424,16 @@ class CandidateRays {
     for (size_t k = begin; k < end; ++k) {
       const Eigen::Vector2d& p = samples[k].p_E;
       const Eigen::Vector3d p_W = e_.p_MC + p.x() * e_.u_M + p.y() * e_.w_M;
-      down_.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
+      // (where the raster decides, the environment cluster's own face, without a ray)
+      const std::optional<RasterHit> known = raster_ ? raster_->down_hit(p) : std::nullopt;
+      samples[k].cast_down = !known;
+      if (known) {
+        samples[k].hit_env = true;
+        samples[k].z_env = known->z;
+        samples[k].on_env = true;
+      } else {
+        down_.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
+      }
       samples[k].cast_up = !samples[k].object_known && region_box_.contains(p);
       if (samples[k].cast_up) {
         upward_.push_back({(X_OW_ * (p_W - h * n_E)).cast<float>(),
@@ -422,10 +449,10 @@ class CandidateRays {
     // cluster (or, on a hull facet, wherever the object reaches its plane)
     const std::vector<int32_t>& env_face_cluster = env_.clusters().face_cluster;
     const std::vector<int32_t>& object_face_cluster = object_.clusters().face_cluster;
-    size_t u = 0;
+    size_t down = 0, u = 0;
     for (size_t k = begin; k < end; ++k) {
       RaySample& r = samples[k];
-      const RayScene::BatchHit& dh = down_hits_[k - begin];
+      const RayScene::BatchHit dh = r.cast_down ? down_hits_[down++] : RayScene::BatchHit{};
       if (dh.face >= 0) {
         r.hit_env = true;
         r.z_env = h - double(dh.t);
@@ -456,6 +483,7 @@ class CandidateRays {
   const Eigen::Isometry3d X_WO_, X_OW_;
   const PlacementOptions& options_;
   const double h_, cos_coplanar_;
+  const SupportRaster* raster_;
   int64_t& counter_;
   std::vector<RayScene::Ray> down_, upward_;
   std::vector<RayScene::BatchHit> down_hits_, up_hits_;

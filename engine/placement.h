@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -22,6 +23,7 @@
 #include "kernels/cluster_samples.h"
 #include "kernels/mesh_collision.h"
 #include "kernels/ray_scene.h"
+#include "kernels/support_raster.h"
 
 namespace plinth {
 
@@ -79,6 +81,11 @@ class PlacementModel {
   /// Made on first use for the first half-width asked; others are computed at each call.
   std::vector<Eigen::Vector2d> slab_hull(int32_t c, double half_width) const;
 
+  /// The raster of cluster c on its plane (kernels/support_raster): where a ray down onto it
+  /// from half_width above needs no ray. Made on first use for the first half-width asked
+  /// (null for others: cast the rays).
+  const SupportRaster* support_raster(int32_t c, double half_width) const;
+
   /// The mesh's bounding box in its own frame.
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
 
@@ -119,6 +126,9 @@ class PlacementModel {
   mutable std::mutex slab_mutex_;
   mutable double slab_half_width_ = -1;  // of the hulls kept
   mutable std::unordered_map<int32_t, std::vector<Eigen::Vector2d>> slab_hulls_;
+  mutable std::unique_ptr<std::once_flag[]> raster_once_;
+  mutable std::vector<std::unique_ptr<SupportRaster>> rasters_;
+  mutable std::atomic<double> raster_half_width_{-1};  // of the rasters kept
   mutable std::mutex clearance_mutex_;
   mutable std::vector<std::array<std::unique_ptr<CollisionMesh>, 2>> clearance_;
 };

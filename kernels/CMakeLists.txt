@@ -24,6 +24,7 @@ add_library(plinth_kernels STATIC
   rigid_drop.cpp
   ray_scene.cpp
   settle_support.cpp
+  support_raster.cpp
   upper_hull_facet.cpp
   slab_section.cpp
   spatial_partition.cpp

@@ -54,6 +54,7 @@ set(PLINTH_TEST_SOURCES
   kernels/reach_map_test.cpp
   kernels/rigid_drop_test.cpp
   kernels/settle_support_test.cpp
+  kernels/support_raster_test.cpp
   kernels/upper_hull_facet_test.cpp
   kernels/slab_section_test.cpp
   kernels/spatial_partition_test.cpp
