@@ -129,10 +129,14 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
   auto cell_range = [&](const Eigen::AlignedBox2d& box, int& i0, int& i1, int& j0, int& j1) {
     const Eigen::Vector2d a = (box.min() - r.lo_ - Eigen::Vector2d::Constant(slack)) / r.cell_;
     const Eigen::Vector2d b = (box.max() - r.lo_ + Eigen::Vector2d::Constant(slack)) / r.cell_;
-    i0 = std::max(0, int(std::floor(a.x())));
-    j0 = std::max(0, int(std::floor(a.y())));
-    i1 = std::min(r.nu_ - 1, int(std::floor(b.x())));
-    j1 = std::min(r.nw_ - 1, int(std::floor(b.y())));
+    // (clamped before the conversion: a face far off the grid is no overflow)
+    const auto index = [](double x, int n) {
+      return int(std::clamp(std::floor(x), -1.0, double(n)));
+    };
+    i0 = std::max(0, index(a.x(), r.nu_));
+    j0 = std::max(0, index(a.y(), r.nw_));
+    i1 = std::min(r.nu_ - 1, index(b.x(), r.nu_));
+    j1 = std::min(r.nw_ - 1, index(b.y(), r.nw_));
     return i0 <= i1 && j0 <= j1;
   };
 

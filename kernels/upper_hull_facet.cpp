@@ -111,6 +111,9 @@ std::optional<UpperFacet> upper_hull_facet(std::span<const Eigen::Vector3d> poin
     }
   }
   std::array<int32_t, 3> t{index_of(hull[0]), index_of(hull[fan]), index_of(hull[fan + 1])};
+  if (std::min({t[0], t[1], t[2]}) < 0) {
+    return std::nullopt;  // (only a non-finite point loses its place in the hull)
+  }
 
   // steps: the point farthest above the plane replaces the corner that keeps g inside
   UpperFacet f = facet_of(points, t, g);

@@ -138,6 +138,15 @@ TEST(SupportRaster, AFaceBelowThePatchIsMetOnlyAfterIt) {
   EXPECT_TRUE(above.down_hit({-0.6, -0.3}));
 }
 
+TEST(SupportRaster, AFaceFarOffTheGridChangesNothing) {
+  // a wall 1e12 m away along the plane (a broken file's vertex): clamped, not overflowed
+  Room room;
+  room.s.wall(1e12, 0, 1e12 + 1, 1, -1, 1);
+  const SupportRaster raster =
+      build_support_raster(room.s.V(), room.s.F(), floor_plane(), room.patch, kWindow, 200);
+  EXPECT_TRUE(raster.down_hit({-0.6, 0.3}));
+}
+
 TEST(SupportRaster, AnEmptyPatchDecidesNothing) {
   const Room room;
   const SupportRaster raster =

@@ -145,6 +145,14 @@ TEST(UpperHullFacet, NoFacetBeyondTheHullOrOnALine) {
   EXPECT_NEAR(corner->height, 0.2, 1e-12);
 }
 
+TEST(UpperHullFacet, ANonFinitePointGivesNoFacetRatherThanACrash) {
+  const std::vector<Eigen::Vector3d> p{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {std::nan(""), 0.5, 0}};
+  const std::optional<UpperFacet> f = upper_hull_facet(p, {0.2, 0.2});
+  if (f) {
+    EXPECT_TRUE(std::isfinite(f->height));
+  }
+}
+
 TEST(UpperHullFacet, TheHighestOfPointsSharingTheirXYCounts) {
   // a tall spike over a low square's middle: the facets are the spike's four sides
   std::vector<Eigen::Vector3d> p{{0, 0, 0}, {1, 0, 0},      {1, 1, 0},
