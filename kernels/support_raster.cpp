@@ -50,10 +50,10 @@ std::optional<RasterHit> SupportRaster::down_hit(const Eigen::Vector2d& uw) cons
   Eigen::Vector3d weights;
   for (int32_t k = offsets_[cell]; k < offsets_[cell + 1]; ++k) {
     const Face& f = faces_[size_t(cell_faces_[size_t(k)])];
-    const double d = cross2(f.p1 - f.p0, f.p2 - f.p0);
-    const double w0 = cross2(f.p1 - uw, f.p2 - uw) / d;
-    const double w1 = cross2(f.p2 - uw, f.p0 - uw) / d;
-    const double w2 = 1.0 - w0 - w1;
+    const Eigen::Vector2d v = uw - f.p0;
+    const double w1 = cross2(v, f.e2) * f.inv_d;
+    const double w2 = cross2(f.e1, v) * f.inv_d;
+    const double w0 = 1.0 - w1 - w2;
     const double lowest = std::min({w0, w1, w2});
     if (lowest >= -kEdge) {
       if (lowest <= kEdge || holder) {
@@ -110,6 +110,9 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
     face.p1 = uwz[size_t(F(f, 1))].head<2>();
     face.p2 = uwz[size_t(F(f, 2))].head<2>();
     face.z = {uwz[size_t(F(f, 0))].z(), uwz[size_t(F(f, 1))].z(), uwz[size_t(F(f, 2))].z()};
+    face.e1 = face.p1 - face.p0;
+    face.e2 = face.p2 - face.p0;
+    face.inv_d = 1.0 / cross2(face.e1, face.e2);  // (infinite seen edge-on: never listed)
     r.faces_.push_back(face);
     patch_low = std::min(patch_low, face.z.minCoeff());
     extent.extend(face.p0);

@@ -42,11 +42,14 @@ class SupportRaster {
  private:
   friend SupportRaster build_support_raster(const MatX3d&, const MatX3i&, const PlaneFrame&,
                                             std::span<const int32_t>, double, int, int);
-  // a patch face seen along the normal: its corners in the plane and their heights
+  // a patch face seen along the normal: its corners in the plane and their heights, and for
+  // the point queries its edges from p0 and the inverse of their cross product
   struct Face {
     int32_t id;
     Eigen::Vector2d p0, p1, p2;
     Eigen::Vector3d z;
+    Eigen::Vector2d e1, e2;
+    double inv_d;
   };
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero();  // the grid's corner
   double cell_ = 1;                               // its cells' side
