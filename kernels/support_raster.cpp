@@ -83,7 +83,7 @@ int64_t SupportRaster::clean_cells() const {
 
 SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const PlaneFrame& plane,
                                    std::span<const int32_t> patch, double half_width, int max_cells,
-                                   int max_faces) {
+                                   int max_faces, double min_cell) {
   SupportRaster r;
   r.half_width_ = half_width;
   if (patch.empty()) {
@@ -121,7 +121,7 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
   }
   const Eigen::Vector2d size = extent.sizes();
   r.lo_ = extent.min();
-  r.cell_ = std::max(size.maxCoeff() / max_cells, 1e-3);
+  r.cell_ = std::max(size.maxCoeff() / max_cells, min_cell);
   r.nu_ = std::max(1, int(std::ceil(size.x() / r.cell_)));
   r.nw_ = std::max(1, int(std::ceil(size.y() / r.cell_)));
   const size_t cells = size_t(r.nu_) * size_t(r.nw_);

@@ -41,7 +41,7 @@ class SupportRaster {
 
  private:
   friend SupportRaster build_support_raster(const MatX3d&, const MatX3i&, const PlaneFrame&,
-                                            std::span<const int32_t>, double, int, int);
+                                            std::span<const int32_t>, double, int, int, double);
   // a patch face seen along the normal: its corners in the plane and their heights, and for
   // the point queries its edges from p0 and the inverse of their cross product
   struct Face {
@@ -61,7 +61,7 @@ class SupportRaster {
 };
 
 /// The raster of the patch `patch` (face rows of F) on `plane`: cells of a square grid over the
-/// patch faces' extent in the plane (at most max_cells a side, at least 1 mm), each listing the
+/// patch faces' extent in the plane (at most max_cells a side, at least min_cell), each listing the
 /// patch faces that overlap it seen along the normal, unless a face of the mesh outside the patch
 /// reaches the slab within half_width of the plane there, above the patch's lowest point (a face
 /// wholly below it is met, if at all, after the patch face above it), or more than max_faces
@@ -69,6 +69,7 @@ class SupportRaster {
 /// their cells to the rays as well. O(#F) plus the cells the faces cover, to build.
 SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const PlaneFrame& plane,
                                    std::span<const int32_t> patch, double half_width,
-                                   int max_cells = 1024, int max_faces = 16);
+                                   int max_cells = 1024, int max_faces = 16,
+                                   double min_cell = 0.005);
 
 }  // namespace plinth
