@@ -61,8 +61,9 @@ class SupportRaster {
 };
 
 /// The raster of the patch `patch` (face rows of F) on `plane`: cells of a square grid over the
-/// patch faces' extent in the plane (at most max_cells a side, at least min_cell), each listing the
-/// patch faces that overlap it seen along the normal, unless a face of the mesh outside the patch
+/// patch faces' extent in the plane (at most max_cells a side, at least min_cell metres: a
+/// finer grid costs more to build than a few queries save), each listing the patch faces that
+/// overlap it seen along the normal, unless a face of the mesh outside the patch
 /// reaches the slab within half_width of the plane there, above the patch's lowest point (a face
 /// wholly below it is met, if at all, after the patch face above it), or more than max_faces
 /// patch faces do (then it lists none, and rays decide there). Patch faces seen edge-on leave
