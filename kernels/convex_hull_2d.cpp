@@ -3,11 +3,13 @@
 
 #include <algorithm>
 
+#include "kernels/cross_2d.h"
+
 namespace plinth {
 namespace {
 
 double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  return cross_2d(a - o, b - o);
 }
 
 }  // namespace

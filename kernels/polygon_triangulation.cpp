@@ -3,11 +3,13 @@
 
 #include <Eigen/Geometry>
 
+#include "kernels/cross_2d.h"
+
 namespace plinth {
 namespace {
 
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+  return cross_2d(b - a, c - a);
 }
 
 }  // namespace

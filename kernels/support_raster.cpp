@@ -5,12 +5,10 @@
 #include <cmath>
 #include <limits>
 
+#include "kernels/cross_2d.h"
+
 namespace plinth {
 namespace {
-
-double cross2(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-  return u.x() * v.y() - u.y() * v.x();
-}
 
 // faces beyond the slab by less than this may still meet a ray cast in single precision
 constexpr double kSlabMargin = 1e-5;  // metres
@@ -51,8 +49,8 @@ std::optional<RasterHit> SupportRaster::down_hit(const Eigen::Vector2d& uw) cons
   for (int32_t k = offsets_[cell]; k < offsets_[cell + 1]; ++k) {
     const Face& f = faces_[size_t(cell_faces_[size_t(k)])];
     const Eigen::Vector2d v = uw - f.p0;
-    const double w1 = cross2(v, f.e2) * f.inv_d;
-    const double w2 = cross2(f.e1, v) * f.inv_d;
+    const double w1 = cross_2d(v, f.e2) * f.inv_d;
+    const double w2 = cross_2d(f.e1, v) * f.inv_d;
     const double w0 = 1.0 - w1 - w2;
     const double lowest = std::min({w0, w1, w2});
     if (lowest >= -kEdge) {
@@ -112,7 +110,7 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
     face.z = {uwz[size_t(F(f, 0))].z(), uwz[size_t(F(f, 1))].z(), uwz[size_t(F(f, 2))].z()};
     face.e1 = face.p1 - face.p0;
     face.e2 = face.p2 - face.p0;
-    face.inv_d = 1.0 / cross2(face.e1, face.e2);  // (infinite seen edge-on: never listed)
+    face.inv_d = 1.0 / cross_2d(face.e1, face.e2);  // (infinite seen edge-on: never listed)
     r.faces_.push_back(face);
     patch_low = std::min(patch_low, face.z.minCoeff());
     extent.extend(face.p0);
@@ -149,12 +147,16 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
   std::vector<int32_t> count(cells, 0);
   std::vector<char> unclean(cells, 0);
   const double reach = half_width + kSlabMargin;
+  // whether a face with heights in [z_lo, z_hi] can meet a ray of the window before the patch
+  const auto reaches_slab = [&](double z_lo, double z_hi, bool patch_face) {
+    return z_hi >= -reach && z_lo <= reach && (patch_face || z_hi >= patch_low - kSlabMargin);
+  };
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d& a = uwz[size_t(F(f, 0))];
     const Eigen::Vector3d& b = uwz[size_t(F(f, 1))];
     const Eigen::Vector3d& c = uwz[size_t(F(f, 2))];
-    const double z_hi = std::max({a.z(), b.z(), c.z()}), z_lo = std::min({a.z(), b.z(), c.z()});
-    if (z_hi < -reach || z_lo > reach || (!in_patch[size_t(f)] && z_hi < patch_low - kSlabMargin)) {
+    if (!reaches_slab(std::min({a.z(), b.z(), c.z()}), std::max({a.z(), b.z(), c.z()}),
+                      in_patch[size_t(f)])) {
       continue;
     }
     Eigen::AlignedBox2d box(a.head<2>());
@@ -164,7 +166,7 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
     if (!cell_range(box, i0, i1, j0, j1)) {
       continue;
     }
-    const double area2 = std::abs(cross2(b.head<2>() - a.head<2>(), c.head<2>() - a.head<2>()));
+    const double area2 = std::abs(cross_2d(b.head<2>() - a.head<2>(), c.head<2>() - a.head<2>()));
     const bool edge_on = area2 <= 1e-12 * box.diagonal().squaredNorm();
     const bool dirty = !in_patch[size_t(f)] || edge_on;
     for (int i = i0; i <= i1; ++i) {
@@ -194,8 +196,8 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
   std::vector<int32_t> fill(r.offsets_.begin(), r.offsets_.end() - 1);
   for (size_t k = 0; k < r.faces_.size(); ++k) {
     const SupportRaster::Face& face = r.faces_[k];
-    if (face.z.maxCoeff() < -reach || face.z.minCoeff() > reach) {
-      continue;  // (as counted)
+    if (!reaches_slab(face.z.minCoeff(), face.z.maxCoeff(), true)) {
+      continue;
     }
     Eigen::AlignedBox2d box(face.p0);
     box.extend(face.p1);

@@ -34,9 +34,7 @@ class SupportRaster {
   /// size from its edges), at a height within the slab. Empty otherwise: cast the ray.
   std::optional<RasterHit> down_hit(const Eigen::Vector2d& uw) const;
 
-  /// Cells along u and w, and how many of them decide (list patch faces only).
-  int cells_u() const { return nu_; }
-  int cells_w() const { return nw_; }
+  /// How many cells decide (list patch faces).
   int64_t clean_cells() const;
 
  private:

@@ -9,21 +9,18 @@
 
 #include "kernels/convex_hull_2d.h"
 #include "kernels/convex_hull_3d.h"
+#include "kernels/cross_2d.h"
 #include "kernels/polygon_margin.h"
 
 namespace plinth {
 namespace {
 
-double cross2(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-  return u.x() * v.y() - u.y() * v.x();
-}
-
 // g's barycentric coordinates in the triangle abc (projected on xy); zero area gives NaNs
 Eigen::Vector3d barycentric(const Eigen::Vector2d& g, const Eigen::Vector2d& a,
                             const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  const double d = cross2(b - a, c - a);
-  const double wa = cross2(b - g, c - g) / d;
-  const double wb = cross2(c - g, a - g) / d;
+  const double d = cross_2d(b - a, c - a);
+  const double wa = cross_2d(b - g, c - g) / d;
+  const double wb = cross_2d(c - g, a - g) / d;
   return {wa, wb, 1.0 - wa - wb};
 }
 
