@@ -2,7 +2,8 @@
 // Planar clustering (kernels/planar_clusters) on the models of bench/models.bench, warm: the
 // mesh is loaded and repaired once, each iteration builds the face adjacency and clusters.
 // Counters: triangles/s, clusters, and per merge made: the merge tests that needed a member
-// scan (scans), the queue entries taken (pops) and the plane fits (fits).
+// scan (scans), the queue entries taken (pops), the plane fits (fits) and the share of merges
+// the coplanar pre-pass made without the queue (coplanar).
 // Each at 1 and 2 threads (wall time: the parts run at once).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -36,6 +37,18 @@ void BM_PlanarClusters(benchmark::State& state, const BenchModel* b) {
   state.counters["scans"] = double(c.exact_checks) / double(std::max<int64_t>(1, c.merges));
   state.counters["pops"] = double(c.queue_pops) / double(std::max<int64_t>(1, c.merges));
   state.counters["fits"] = double(c.fits) / double(std::max<int64_t>(1, c.merges));
+  state.counters["coplanar"] = double(c.coplanar_merges) / double(std::max<int64_t>(1, c.merges));
+}
+
+// the face adjacency alone (the dual graph the clustering walks), on state.range(0) threads
+void BM_FaceAdjacency(benchmark::State& state, const BenchModel* b) {
+  const Mesh& m = b->model.mesh;
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
+  for (auto _ : state) {
+    const FaceAdjacency adj = face_adjacency(m.F, m.V.rows());
+    benchmark::DoNotOptimize(adj);
+  }
+  state.SetItemsProcessed(state.iterations() * m.F.rows());
 }
 
 // CGAL's VSA with as many proxies as plinth makes clusters, one thread (it is serial)
@@ -66,6 +79,12 @@ const bool registered = [] {
       continue;
     }
     benchmark::RegisterBenchmark(("PlanarClusters/" + b.name).c_str(), BM_PlanarClusters, &b)
+        ->Unit(benchmark::kMillisecond)
+        ->ArgName("threads")
+        ->Arg(1)
+        ->Arg(2)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("FaceAdjacency/" + b.name).c_str(), BM_FaceAdjacency, &b)
         ->Unit(benchmark::kMillisecond)
         ->ArgName("threads")
         ->Arg(1)

@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "engine/cache_entry.h"
+#include "engine/cluster_cache.h"
 #include "engine/error.h"
 #include "engine/file_bytes.h"
 #include "engine/model_summary.h"
@@ -81,6 +82,8 @@ std::string fingerprint(const SweepSpec& spec,
     f.add(s.data(), s.size());
   };
   add_text("plinth sweep 3");
+  // the clustering's version: clusters of another version give other placements
+  f.add(kPlanarClustersVersion);
   for (const auto* list : {&spec.objects, &spec.envs}) {
     f.add(uint64_t(list->size()));
     for (const SweepModel& m : *list) {

@@ -4,8 +4,10 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <queue>
 
 #include "kernels/parallel_for.h"
@@ -16,26 +18,27 @@ namespace plinth {
 namespace {
 
 // what a cluster carries: exact moments, and conservative bounds for the planarity tests
+// (no default values: every field is set from its first face, in parallel)
 struct Cluster {
-  double area = 0;
-  Eigen::Vector3d m1 = Eigen::Vector3d::Zero();  // ∫ p dA
-  Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();  // ∫ p pᵀ dA
-  Eigen::Vector3d ns = Eigen::Vector3d::Zero();  // Σ A_f n_f
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  double lo = 0, hi = 0;  // normal·(p - centroid) over the vertices lies in [lo, hi]
-  double radius = 0;      // |p - centroid| <= radius over the vertices
+  double area;
+  Eigen::Vector3d m1;  // ∫ p dA
+  Eigen::Matrix3d m2;  // ∫ p pᵀ dA
+  Eigen::Vector3d ns;  // Σ A_f n_f
+  Eigen::Vector3d normal;
+  Eigen::Vector3d centroid;
+  double lo, hi;  // normal·(p - centroid) over the vertices lies in [lo, hi]
+  double radius;  // |p - centroid| <= radius over the vertices
   // face normals lie within angle h of axis, kept as cos h and sin h (no trigonometry)
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  double cos_h = 1, sin_h = 0;
-  bool has_normals = false;  // false: no face with a normal yet
+  Eigen::Vector3d axis;
+  double cos_h, sin_h;
+  bool has_normals;  // false: no face with a normal yet
   // a few of the cluster's own vertices and face normals, the extreme ones: the spread and
   // angle over them bound the merged values from below, so a hopeless merge is refused in O(1)
   std::array<int32_t, 8> support;  // vertex ids
-  int32_t n_support = 0;
+  int32_t n_support;
   std::array<int32_t, 4> normals;  // face ids
-  int32_t n_normals = 0;
-  int32_t head = -1, tail = -1;  // member faces, linked through `next`
+  int32_t n_normals;
+  int32_t head, tail;  // member faces, linked through `next`
 };
 
 // keep (as positions in `pts`) the points extreme along n and three directions in the plane
@@ -257,48 +260,47 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     V.rowwise() -= o;
   }
 
-  // one cluster per face, with exact moments of the triangle
-  std::vector<Cluster> clusters(static_cast<size_t>(nf));
+  // one cluster per face, with exact moments of the triangle (the faces in parallel: the
+  // storage is left unwritten until then, as first writes cost page faults)
+  const std::unique_ptr<Cluster[]> clusters =
+      std::make_unique_for_overwrite<Cluster[]>(static_cast<size_t>(nf));
   DisjointSets sets(static_cast<size_t>(nf));
   std::vector<int32_t> next(static_cast<size_t>(nf), -1);             // member lists
   std::vector<Eigen::Vector3d> face_normal(static_cast<size_t>(nf));  // unit, or zero
 
-  for (int32_t f = 0; f < nf; ++f) {
-    Cluster& c = clusters[size_t(f)];
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
-    const Eigen::Vector3d cross = (b - a).cross(d - a);
-    const double area = 0.5 * cross.norm();
-    const Eigen::Vector3d s = a + b + d;
-    c.area = area;
-    c.m1 = area * s / 3.0;
-    c.m2 = area / 12.0 *
-           (a * a.transpose() + b * b.transpose() + d * d.transpose() + s * s.transpose());
-    c.centroid = s / 3.0;
-    if (area > 0) {
-      c.normal = cross.normalized();
-      c.ns = area * c.normal;
+  parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      Cluster& c = clusters[size_t(f)];
+      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+      const Eigen::Vector3d cross = (b - a).cross(d - a);
+      const double area = 0.5 * cross.norm();
+      const Eigen::Vector3d s = a + b + d;
+      c.area = area;
+      c.m1 = area * s / 3.0;
+      c.m2 = area / 12.0 *
+             (a * a.transpose() + b * b.transpose() + d * d.transpose() + s * s.transpose());
+      c.centroid = s / 3.0;
+      c.normal = area > 0 ? Eigen::Vector3d(cross.normalized()) : Eigen::Vector3d::UnitZ();
+      c.ns = area > 0 ? Eigen::Vector3d(area * c.normal) : Eigen::Vector3d::Zero();
       c.axis = c.normal;
-      c.has_normals = true;
-    }
-    c.radius =
-        std::max({(a - c.centroid).norm(), (b - c.centroid).norm(), (d - c.centroid).norm()});
-    c.lo = c.hi = 0;
-    if (area <= 0) {
-      // no plane of its own: bound the slab by the radius
-      c.lo = -c.radius;
-      c.hi = c.radius;
-    }
-    for (int k = 0; k < 3; ++k) {
-      c.support[size_t(k)] = F(f, k);
-    }
-    c.n_support = 3;
-    face_normal[size_t(f)] = area > 0 ? c.normal : Eigen::Vector3d::Zero();
-    if (area > 0) {
+      c.cos_h = 1;
+      c.sin_h = 0;
+      c.has_normals = area > 0;
+      c.radius =
+          std::max({(a - c.centroid).norm(), (b - c.centroid).norm(), (d - c.centroid).norm()});
+      // a face without a plane of its own bounds its slab by the radius
+      c.lo = area > 0 ? 0.0 : -c.radius;
+      c.hi = area > 0 ? 0.0 : c.radius;
+      for (int k = 0; k < 3; ++k) {
+        c.support[size_t(k)] = F(f, k);
+      }
+      c.n_support = 3;
+      face_normal[size_t(f)] = area > 0 ? c.normal : Eigen::Vector3d::Zero();
       c.normals[0] = f;
-      c.n_normals = 1;
+      c.n_normals = area > 0 ? 1 : 0;
+      c.head = c.tail = f;
     }
-    c.head = c.tail = f;
-  }
+  });
   auto find = [&](int32_t x) { return sets.find(x); };
   auto merged_fit = [&](const Cluster& A, const Cluster& B) {
     return fit(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns, inv_t2);
@@ -314,29 +316,6 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     return smallest_eigenvalue_lower_bound(C) * area * inv_t2 +
            std::max(0.0, area - (A.ns + B.ns).norm());
   };
-
-  // parts of the dual graph, by a spatial split of the face centroids: their number depends on
-  // the mesh's size only, never on the threads, so the result is the same for any thread count
-  const int num_parts = planar_cluster_parts(nf);
-  MatX3d centroids(nf, 3);
-  for (int32_t f = 0; f < nf; ++f) {
-    centroids.row(f) = clusters[size_t(f)].centroid.transpose();
-  }
-  const std::vector<int32_t> part = spatial_partition(centroids, num_parts);
-
-  // each dual-graph edge once, within its part or across parts
-  std::vector<std::vector<std::pair<int32_t, int32_t>>> inside(static_cast<size_t>(num_parts));
-  std::vector<std::pair<int32_t, int32_t>> across;
-  for (int32_t f = 0; f < nf; ++f) {
-    for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
-         ++q) {
-      const int32_t g = adj.neighbors[size_t(q)];
-      if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g)) {
-        (part[size_t(f)] == part[size_t(g)] ? inside[size_t(part[size_t(f)])] : across)
-            .emplace_back(f, g);
-      }
-    }
-  }
 
   // scan members: the exact slab interval and radius about (n, c), and the largest face angle
   auto scan = [&](const Cluster& X, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double& lo,
@@ -356,6 +335,171 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       }
     }
   };
+
+  // exactly coplanar neighbours join before any queue is built: faces across an edge whose
+  // normals agree to rounding and whose vertices lie in each other's plane. The greedy takes
+  // these zero-cost merges first anyway; in CAD models they are about half of all merges, and
+  // here they cost a union each instead of queue entries, fits and re-keys
+  const double flat_cos = 1 - 1e-12;
+  const double flat_dist = 1e-6 * options.thickness;
+  std::vector<uint8_t> coplanar(adj.neighbors.size(), 0);  // per dual-graph edge slot
+  parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      const Eigen::Vector3d& n_f = face_normal[size_t(f)];
+      const Eigen::Vector3d p_f = V.row(F(f, 0)).transpose();
+      for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
+           ++q) {
+        const int32_t g = adj.neighbors[size_t(q)];
+        if (g <= f || n_f.dot(face_normal[size_t(g)]) < flat_cos) {
+          continue;  // zero-area faces have a zero normal and never pass
+        }
+        bool in_plane = true;
+        for (int k = 0; k < 3 && in_plane; ++k) {
+          in_plane = std::abs(n_f.dot(V.row(F(g, k)).transpose() - p_f)) <= flat_dist;
+        }
+        coplanar[size_t(q)] = in_plane ? 1 : 0;
+      }
+    }
+  });
+  // the patches: unions in any order give the same sets, each rooted at its lowest face
+  DisjointSets flat(static_cast<size_t>(nf));
+  for (int32_t f = 0; f < nf; ++f) {
+    for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
+         ++q) {
+      if (coplanar[size_t(q)]) {
+        flat.unite(f, adj.neighbors[size_t(q)]);
+      }
+    }
+  }
+
+  // each coplanar patch as one cluster: its members listed in face order, its moments summed,
+  // its bounds measured exactly; a patch that (by creeping along many faces) breaks the bounds
+  // stays as single faces
+  std::vector<int32_t> patch_size(size_t(nf), 0);
+  for (int32_t f = 0; f < nf; ++f) {
+    const int32_t r = flat.find(f);
+    ++patch_size[size_t(r)];
+    if (r != f) {
+      next[size_t(clusters[size_t(r)].tail)] = f;
+      clusters[size_t(r)].tail = f;
+    }
+  }
+  std::vector<int32_t> patch_roots;
+  for (int32_t r = 0; r < nf; ++r) {
+    if (patch_size[size_t(r)] > 1) {
+      patch_roots.push_back(r);  // (a root: only roots count their patch's faces)
+    }
+  }
+  std::atomic<int64_t> patch_merges{0};
+  parallel_for_ranges(
+      size_t(0), patch_roots.size(), size_t(16), [&](const IndexRange<size_t>& range) {
+        std::vector<Eigen::Vector3d> pts;
+        std::vector<int32_t> pts_id;
+        std::vector<std::pair<double, int32_t>> nrm;
+        for (size_t i = range.begin(); i < range.end(); ++i) {
+          const int32_t r = patch_roots[i];
+          Cluster& P = clusters[size_t(r)];
+          // the patch's moments, summed in face order
+          double area = 0;
+          Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
+          Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();
+          for (int32_t f = P.head; f >= 0; f = next[size_t(f)]) {
+            const Cluster& X = clusters[size_t(f)];
+            area += X.area;
+            m1 += X.m1;
+            m2 += X.m2;
+            ns += X.ns;
+          }
+          const Fit m = fit(area, m1, m2, ns, inv_t2);
+          // its exact slab, radius and largest face angle about the fitted plane
+          double lo = 0, hi = 0, radius = 0, min_cos = 1;
+          pts.clear();
+          pts_id.clear();
+          nrm.clear();
+          for (int32_t f = P.head; f >= 0; f = next[size_t(f)]) {
+            for (int k = 0; k < 3; ++k) {
+              const Eigen::Vector3d p = V.row(F(f, k)).transpose();
+              const double h = m.normal.dot(p - m.centroid);
+              lo = std::min(lo, h);
+              hi = std::max(hi, h);
+              radius = std::max(radius, (p - m.centroid).norm());
+              pts.push_back(p);
+              pts_id.push_back(F(f, k));
+            }
+            const double c = m.normal.dot(face_normal[size_t(f)]);
+            min_cos = std::min(min_cos, c);
+            nrm.emplace_back(c, f);
+          }
+          if (hi - lo > options.thickness || min_cos < cos_max_angle) {
+            // a patch that crept past the bounds along many faces: every face its own cluster
+            for (int32_t f = P.head, g; f >= 0; f = g) {
+              g = next[size_t(f)];
+              next[size_t(f)] = -1;
+              clusters[size_t(f)].tail = f;
+            }
+            continue;
+          }
+          // the extreme vertices and the farthest face normals, as a merge would keep them
+          std::array<int, 8> keep_pts;
+          int n_keep_pts = 0;
+          select_support(pts.data(), int(pts.size()), m.normal, keep_pts, n_keep_pts);
+          for (int k = 0; k < n_keep_pts; ++k) {
+            P.support[size_t(k)] = pts_id[size_t(keep_pts[size_t(k)])];
+          }
+          P.n_support = n_keep_pts;
+          const size_t n_keep_nrm = std::min<size_t>(4, nrm.size());
+          std::partial_sort(nrm.begin(), nrm.begin() + std::ptrdiff_t(n_keep_nrm), nrm.end());
+          for (size_t k = 0; k < n_keep_nrm; ++k) {
+            P.normals[k] = nrm[k].second;
+          }
+          P.n_normals = int32_t(n_keep_nrm);
+          P.area = area;
+          P.m1 = m1;
+          P.m2 = m2;
+          P.ns = ns;
+          P.normal = m.normal;
+          P.axis = m.normal;
+          P.centroid = m.centroid;
+          P.lo = lo;
+          P.hi = hi;
+          P.radius = radius;
+          P.cos_h = min_cos;
+          P.sin_h = std::sqrt(std::max(0.0, 1 - min_cos * min_cos));
+          P.has_normals = true;
+          for (int32_t f = next[size_t(P.head)]; f >= 0; f = next[size_t(f)]) {
+            sets.attach(f, r);
+          }
+          patch_merges += patch_size[size_t(r)] - 1;
+        }
+      });
+
+  // parts of the dual graph, by a spatial split of the face centroids: their number depends on
+  // the mesh's size only, never on the threads, so the result is the same for any thread count
+  const int num_parts = planar_cluster_parts(nf);
+  MatX3d centroids(nf, 3);
+  for (int32_t f = 0; f < nf; ++f) {
+    centroids.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
+  }
+  std::vector<int32_t> part = spatial_partition(centroids, num_parts);
+  // a coplanar patch lies in the part of its lowest face
+  for (int32_t f = 0; f < nf; ++f) {
+    part[size_t(f)] = part[size_t(find(f))];
+  }
+
+  // each dual-graph edge once, within its part or across parts
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> inside(static_cast<size_t>(num_parts));
+  std::vector<std::pair<int32_t, int32_t>> across;
+  for (int32_t f = 0; f < nf; ++f) {
+    for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
+         ++q) {
+      const int32_t g = adj.neighbors[size_t(q)];
+      if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g) &&
+          find(f) != find(g)) {
+        (part[size_t(f)] == part[size_t(g)] ? inside[size_t(part[size_t(f)])] : across)
+            .emplace_back(f, g);
+      }
+    }
+  }
 
   // cluster versions (merges made into each), for the memo of refused pairs
   std::vector<uint32_t> version(size_t(nf), 0);
@@ -548,6 +692,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
 
   // each part on its own (in parallel), then the merges across the parts' borders
   std::vector<Stats> stats(size_t(num_parts) + 1);
+  out.merges = out.coplanar_merges = patch_merges.load();
   parallel_for(0, num_parts, [&](int p) { run(inside[size_t(p)], stats[size_t(p)]); });
   run(across, stats.back());
   for (const Stats& s : stats) {

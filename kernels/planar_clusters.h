@@ -21,10 +21,11 @@ struct PlanarClusterOptions {
 struct PlanarClusters {
   std::vector<int32_t> face_cluster;  ///< #F: cluster id, numbered by each cluster's lowest face
   int32_t num_clusters = 0;
-  int64_t merges = 0;        ///< merges made
-  int64_t exact_checks = 0;  ///< merge tests the O(1) bounds could not decide (member scans)
-  int64_t queue_pops = 0;    ///< queue entries taken (merges, refusals, re-keys, dead entries)
-  int64_t fits = 0;          ///< plane fits of candidate merges (a 3x3 eigen problem each)
+  int64_t merges = 0;           ///< merges made
+  int64_t coplanar_merges = 0;  ///< of them, made by the coplanar pre-pass (no queue)
+  int64_t exact_checks = 0;     ///< merge tests the O(1) bounds could not decide (member scans)
+  int64_t queue_pops = 0;       ///< queue entries taken (merges, refusals, re-keys, dead entries)
+  int64_t fits = 0;             ///< plane fits of candidate merges (a 3x3 eigen problem each)
 };
 
 /// Faces per part of the parallel clustering (see planar_clusters).
@@ -49,8 +50,15 @@ int planar_cluster_parts(int64_t num_faces);
 /// with a radius, a cone of face normals) where they suffice, by a scan of the members where
 /// not. Ties go to the lower face ids.
 ///
+/// First, before any queue: neighbouring faces whose normals agree to rounding (1 - cos below
+/// 1e-12) and whose vertices lie within 1e-6 x thickness of each other's plane join in coplanar
+/// patches by union-find. The greedy would take these zero-cost merges first anyway; in CAD
+/// models they are about half of all merges. A patch is measured exactly, and one that creeps
+/// past the bounds along many faces is left as single faces to the queue.
+///
 /// Parallel: the faces are split into planar_cluster_parts(#F) spatially compact parts
-/// (spatial_partition of their centroids); each part is clustered on its own, the parts at once
+/// (spatial_partition of their centroids; a patch goes with its lowest face); each part is
+/// clustered on its own, the parts at once
 /// on the TBB pool, then the merges across part borders run. The result depends only on the
 /// input, never on the thread count or the scheduling.
 ///

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "kernels/parallel_for.h"
+
 namespace plinth {
 namespace {
 
@@ -32,8 +34,14 @@ void split(const MatX3d& P, std::vector<int32_t>& ids, size_t lo, size_t hi, int
                      const double pa = P(a, axis), pb = P(b, axis);
                      return pa != pb ? pa < pb : a < b;
                    });
-  split(P, ids, lo, mid, parts / 2, first, out);
-  split(P, ids, mid, hi, parts / 2, first + parts / 2, out);
+  // the two halves at once: they own disjoint ranges of ids
+  parallel_for(0, 2, [&](int half) {
+    if (half == 0) {
+      split(P, ids, lo, mid, parts / 2, first, out);
+    } else {
+      split(P, ids, mid, hi, parts / 2, first + parts / 2, out);
+    }
+  });
 }
 
 }  // namespace

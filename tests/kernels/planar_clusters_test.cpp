@@ -61,6 +61,56 @@ TEST(PlanarClusters, TableTopIsOneClusterDespiteItsGrid) {
   EXPECT_EQ(c.num_clusters, 6 + 4 + 16);
 }
 
+TEST(PlanarClusters, CoplanarFacesJoinBeforeTheQueue) {
+  // the table top's 50 triangles lie in one plane exactly: the pre-pass joins them, and of
+  // the cube's 12 faces each side's two (6 merges) and nothing else
+  const Model table = load_model("gen:table");
+  const PlanarClusters t = cluster(table.mesh);
+  EXPECT_GE(t.coplanar_merges, 49);
+  EXPECT_LE(t.coplanar_merges, t.merges);
+  const PlanarClusters cube = cluster(load_model("gen:cube").mesh);
+  EXPECT_EQ(cube.coplanar_merges, 6);
+  EXPECT_EQ(cube.merges, 6);
+}
+
+// a strip of `segments` squares of side `side` along an arc, each turned by `step` radians
+// from the one before (two triangles a square)
+Mesh bent_strip(int segments, double side, double step) {
+  Mesh m;
+  m.V.resize(2 * (segments + 1), 3);
+  double x = 0, z = 0;
+  for (int i = 0; i <= segments; ++i) {
+    m.V.row(2 * i) << x, 0, z;
+    m.V.row(2 * i + 1) << x, side, z;
+    x += side * std::cos(i * step);
+    z += side * std::sin(i * step);
+  }
+  m.F.resize(2 * segments, 3);
+  for (int i = 0; i < segments; ++i) {
+    m.F.row(2 * i) << 2 * i, 2 * i + 2, 2 * i + 3;
+    m.F.row(2 * i + 1) << 2 * i, 2 * i + 3, 2 * i + 1;
+  }
+  return m;
+}
+
+TEST(PlanarClusters, APatchThatCreepsPastTheSlabIsLeftToTheQueue) {
+  // each square is within rounding of its neighbour's plane (1.4e-6 rad, 3 nm), so the
+  // pre-pass links all 6,000, yet the arc sags by about 13 mm over its 12 m: the patch must
+  // not stand
+  const Mesh m = bent_strip(6000, 0.002, 1.4e-6);
+  const PlanarClusters c = cluster(m);
+  EXPECT_EQ(c.coplanar_merges, 0);
+  EXPECT_GT(c.num_clusters, 1);
+  double slab, angle;
+  worst_cluster(m, c, slab, angle);
+  EXPECT_LE(slab, 0.005 + 1e-12);
+  // a strip that does not bend is one patch
+  const Mesh flat = bent_strip(300, 0.002, 0);
+  const PlanarClusters f = cluster(flat);
+  EXPECT_EQ(f.num_clusters, 1);
+  EXPECT_EQ(f.coplanar_merges, int64_t(flat.F.rows()) - 1);
+}
+
 TEST(PlanarClusters, CylinderCapsAreWholeAndSidesKeepTheBounds) {
   const Model m = load_model("gen:cylinder");
   const PlanarClusterOptions o;
