@@ -74,6 +74,14 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
     bounds_.extend(mesh.V.row(v).transpose());
   }
 
+  // the faces' unit normals as they wind
+  face_normals_.resize(size_t(nf));
+  for (int64_t f = 0; f < nf; ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                          c = mesh.V.row(mesh.F(f, 2));
+    face_normals_[size_t(f)] = (b - a).cross(c - a).normalized();
+  }
+
   const size_t nc = clusters_.clusters.size();
   raster_once_ = std::make_unique<std::once_flag[]>(nc);
   rasters_.resize(nc);
@@ -129,13 +137,6 @@ const std::vector<Cluster>& PlacementModel::hull_facets() const {
     facet_samples_.resize(facets_.size());
   });
   return facets_;
-}
-
-Eigen::Vector3d PlacementModel::face_normal(int32_t f) const {
-  const MatX3d& V = model_.mesh.V;
-  const MatX3i& F = model_.mesh.F;
-  const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-  return (b - a).cross(c - a).normalized();
 }
 
 double PlacementModel::largest_cluster_area() const {
@@ -1034,6 +1035,9 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
       }
       const Eigen::Vector3d d = p_WClick - k.p_MC;
       const double off = d.dot(k.n_M);
+      if (std::abs(off) > options.click_radius) {
+        continue;  // (farther from the plane alone)
+      }
       const double in_plane = std::max(
           0.0, -convex_polygon_margin(k.hull, Eigen::Vector2d(d.dot(k.u_M), d.dot(k.w_M))));
       if (std::hypot(off, in_plane) <= options.click_radius) {
@@ -1071,6 +1075,14 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
     }
   }
 
+  // the object's clusters larger first, ties by id: the candidates of one environment cluster
+  // and target then come in rank order already
+  std::vector<int32_t> ranked_objects = result.object_clusters;
+  std::sort(ranked_objects.begin(), ranked_objects.end(), [&](int32_t a, int32_t b) {
+    const double area_a = object.contact(a).area, area_b = object.contact(b).area;
+    return area_a != area_b ? area_a > area_b : a < b;
+  });
+
   // candidates: each pair, the object cluster's CoG on the projected click and (unless
   // click_only) on the ECoG, turned about the normal in yaw_steps
   std::vector<Candidate> candidates;
@@ -1081,7 +1093,7 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
     if (!options.click_only && (ke.p_MC - p_WClickOnPlane).norm() > 1e-9) {
       targets.emplace_back(false, ke.p_MC);
     }
-    for (const int32_t o : result.object_clusters) {
+    for (const int32_t o : ranked_objects) {
       for (const auto& [at_click, p_WT] : targets) {
         for (int k = 0; k < options.yaw_steps; ++k) {
           candidates.push_back({o, e, at_click, k, 2 * std::numbers::pi * k / options.yaw_steps,
@@ -1093,21 +1105,24 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
   result.candidates = int64_t(candidates.size());
 
   // rank order before testing: click-coincident first, nearest the click, larger object
-  // clusters, then by ids for a deterministic order
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) {
-                     if (a.at_click != b.at_click) {
-                       return a.at_click;
-                     }
-                     if (a.click_distance != b.click_distance) {
-                       return a.click_distance < b.click_distance;
-                     }
-                     if (a.object_area != b.object_area) {
-                       return a.object_area > b.object_area;
-                     }
-                     return std::tie(a.env_cluster, a.object_cluster, a.yaw_index) <
-                            std::tie(b.env_cluster, b.object_cluster, b.yaw_index);
-                   });
+  // clusters, then by ids for a deterministic order (a heatmap's query, at the click on one
+  // cluster, has them in that order already: then no sort)
+  const auto rank_before = [](const Candidate& a, const Candidate& b) {
+    if (a.at_click != b.at_click) {
+      return a.at_click;
+    }
+    if (a.click_distance != b.click_distance) {
+      return a.click_distance < b.click_distance;
+    }
+    if (a.object_area != b.object_area) {
+      return a.object_area > b.object_area;
+    }
+    return std::tie(a.env_cluster, a.object_cluster, a.yaw_index) <
+           std::tie(b.env_cluster, b.object_cluster, b.yaw_index);
+  };
+  if (!std::is_sorted(candidates.begin(), candidates.end(), rank_before)) {
+    std::stable_sort(candidates.begin(), candidates.end(), rank_before);
+  }
 
   // the tests, in rank order: the first feasible one ends the search; with `all`, every
   // candidate on the thread pool, the outcomes gathered in rank order (the same answer for any

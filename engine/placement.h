@@ -90,7 +90,7 @@ class PlacementModel {
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
 
   /// The unit normal of face f as it winds (zero for a degenerate face).
-  Eigen::Vector3d face_normal(int32_t f) const;
+  const Eigen::Vector3d& face_normal(int32_t f) const { return face_normals_[size_t(f)]; }
 
   /// The plane frame of cluster c: origin at its CoG, n its outward normal.
   PlaneFrame plane(int32_t c) const;
@@ -118,8 +118,9 @@ class PlacementModel {
   mutable std::vector<std::vector<int32_t>> facet_triangles_;  // rows of hull_ per facet
   mutable std::unique_ptr<std::once_flag[]> facet_sample_once_;
   mutable std::vector<std::vector<SurfaceSample>> facet_samples_;
-  std::vector<uint8_t> face_closed_;     // #F: the face's component is closed
-  std::vector<int32_t> face_component_;  // #F
+  std::vector<Eigen::Vector3d> face_normals_;  // #F, made once: rays ask for them by the million
+  std::vector<uint8_t> face_closed_;           // #F: the face's component is closed
+  std::vector<int32_t> face_component_;        // #F
   int32_t components_ = 0;
   mutable std::unique_ptr<std::once_flag[]> sample_once_;
   mutable std::vector<std::vector<SurfaceSample>> samples_;

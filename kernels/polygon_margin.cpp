@@ -35,10 +35,9 @@ double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon,
   // inside: every edge has q on its left; the margin is the nearest edge line's distance
   bool inside = true;
   double nearest_line = std::numeric_limits<double>::infinity();
-  double nearest_edge = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < n; ++k) {
     const Eigen::Vector2d& a = polygon[k];
-    const Eigen::Vector2d& b = polygon[(k + 1) % n];
+    const Eigen::Vector2d& b = polygon[k + 1 < n ? k + 1 : 0];
     const Eigen::Vector2d ab = b - a;
     const double len = ab.norm();
     if (!(len > 0)) {
@@ -47,9 +46,22 @@ double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon,
     const double left = (ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x())) / len;
     inside = inside && left >= 0;
     nearest_line = std::min(nearest_line, left);
-    nearest_edge = std::min(nearest_edge, segment_distance(a, b, q));
   }
-  return inside ? nearest_line : -nearest_edge;
+  if (inside) {
+    return nearest_line;
+  }
+  // outside: the nearest boundary point lies on an edge that has q on its outer side (at a
+  // corner, on at least one of the corner's two edges), so only those edges are measured
+  double nearest_edge = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < n; ++k) {
+    const Eigen::Vector2d& a = polygon[k];
+    const Eigen::Vector2d& b = polygon[k + 1 < n ? k + 1 : 0];
+    const Eigen::Vector2d ab = b - a;
+    if (ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x()) <= 0 && ab.squaredNorm() > 0) {
+      nearest_edge = std::min(nearest_edge, segment_distance(a, b, q));
+    }
+  }
+  return -nearest_edge;
 }
 
 }  // namespace plinth

@@ -3,7 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
+
+#include "kernels/convex_hull_2d.h"
 
 namespace plinth {
 namespace {
@@ -23,6 +28,31 @@ TEST(ConvexPolygonMargin, InsideOutsideAndDegenerate) {
   EXPECT_NEAR(convex_polygon_margin({{0, 0}, {1, 0}}, {0.5, 0.3}), -0.3, 1e-12);
   EXPECT_NEAR(convex_polygon_margin({{1, 1}}, {1, 2}), -1.0, 1e-12);
   EXPECT_TRUE(std::isinf(convex_polygon_margin({}, {0, 0})));
+}
+
+TEST(ConvexPolygonMargin, OutsideDistanceIsTheNearestOfAllEdges) {
+  // outside, only the edges facing q are measured: on random hulls and points, the result is
+  // the nearest of every edge's distance, as a brute force over all edges finds it
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 300; ++i) {
+    std::vector<Eigen::Vector2d> points(size_t(3 + i % 20));
+    for (Eigen::Vector2d& p : points) {
+      p = Eigen::Vector2d(u(rng), 0.3 * u(rng));
+    }
+    const std::vector<Eigen::Vector2d> hull = convex_hull_2d(points);
+    for (int j = 0; j < 20; ++j) {
+      const Eigen::Vector2d q(2 * u(rng), 2 * u(rng));
+      double nearest = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k < hull.size(); ++k) {
+        const Eigen::Vector2d a = hull[k], b = hull[(k + 1) % hull.size()];
+        const double t = std::clamp((q - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        nearest = std::min(nearest, (a + t * (b - a) - q).norm());
+      }
+      const double m = convex_polygon_margin(hull, q);
+      EXPECT_NEAR(std::abs(m), nearest, 1e-12);
+    }
+  }
 }
 
 }  // namespace
