@@ -136,6 +136,19 @@ Angle add(Angle a, Angle b) {
 // the larger of two angles
 Angle larger(Angle a, Angle b) { return a.c <= b.c ? a : b; }
 
+// a cluster's fitted plane and its bounds about it: the slab interval [lo, hi] along the
+// normal, the radius about the centroid, the half-angle of its face normals' cone
+void set_plane(Cluster& X, const Fit& m, double lo, double hi, double radius, Angle half) {
+  X.normal = m.normal;
+  X.axis = m.normal;
+  X.centroid = m.centroid;
+  X.lo = lo;
+  X.hi = hi;
+  X.radius = radius;
+  X.cos_h = half.c;
+  X.sin_h = half.s;
+}
+
 // smallest eigenvalue of a symmetric positive semi-definite 3x3 matrix, from below: Newton on
 // the characteristic cubic from 0 rises monotonically to it (the cubic is convex and decreasing
 // left of its smallest root), so every iterate is a lower bound
@@ -457,14 +470,8 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
           P.m1 = m1;
           P.m2 = m2;
           P.ns = ns;
-          P.normal = m.normal;
-          P.axis = m.normal;
-          P.centroid = m.centroid;
-          P.lo = lo;
-          P.hi = hi;
-          P.radius = radius;
-          P.cos_h = min_cos;
-          P.sin_h = std::sqrt(std::max(0.0, 1 - min_cos * min_cos));
+          set_plane(P, m, lo, hi, radius,
+                    {min_cos, std::sqrt(std::max(0.0, 1 - min_cos * min_cos))});
           P.has_normals = true;
           for (int32_t f = next[size_t(P.head)]; f >= 0; f = next[size_t(f)]) {
             sets.attach(f, r);
@@ -636,7 +643,6 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
         }
       }
       const bool has_normals = A.has_normals || B.has_normals;
-      const Eigen::Vector3d axis = m.normal;
       const Angle angle_bound = half;
 
       // undecided by the bounds: scan the members for the exact values
@@ -673,14 +679,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       A.m1 += B.m1;
       A.m2 += B.m2;
       A.ns += B.ns;
-      A.normal = m.normal;
-      A.centroid = m.centroid;
-      A.lo = lo;
-      A.hi = hi;
-      A.radius = radius;
-      A.axis = axis;
-      A.cos_h = half.c;
-      A.sin_h = half.s;
+      set_plane(A, m, lo, hi, radius, half);
       A.has_normals = has_normals;
       next[size_t(A.tail)] = B.head;
       A.tail = B.tail;
