@@ -45,40 +45,72 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
     throw std::bad_alloc();
   }
 
-  // each vertex a pairs with neighbours b > a; group the (b, face) pairs into edges
-  std::vector<std::pair<int32_t, int32_t>> pairs;
+  // room for every side of every face as an edge (at most 3 #F edges and 3 #F edge faces)
+  adj.edge_vertices.reserve(size_t(3 * nf / 2 + 64));
+  adj.edge_faces.reserve(size_t(3 * nf));
+  adj.edge_face_offsets.reserve(size_t(3 * nf / 2 + 65));
   adj.edge_face_offsets.push_back(0);
+
+  // each vertex a pairs with neighbours b > a: (b, face, side of the face) entries, grouped
+  // into edges; a vertex has few, so they are sorted by insertion
+  struct Side {
+    int32_t b, f, k;  // k: the side (F(f, k), F(f, k + 1)) of f, or -1: f repeats a vertex
+    bool operator<(const Side& o) const { return b != o.b ? b < o.b : f < o.f; }
+  };
+  std::vector<Side> sides;
+  const int64_t nnz = VF->p[num_vertices];
   for (int64_t a = 0; a < num_vertices; ++a) {
-    pairs.clear();
+    sides.clear();
     for (int64_t q = VF->p[a]; q < VF->p[a + 1]; ++q) {
       const int32_t f = static_cast<int32_t>(VF->i[q]);
+      // the faces a few entries on, fetched ahead: the walk meets them out of order
+      if (q + 16 < nnz) {
+        __builtin_prefetch(&F(VF->i[q + 16], 0));
+      }
       // a face listing a twice appears twice in the column: take it once
       if (q > VF->p[a] && VF->i[q - 1] == f) {
         continue;
       }
+      const int32_t v[3] = {F(f, 0), F(f, 1), F(f, 2)};
+      const bool degenerate = v[0] == v[1] || v[1] == v[2] || v[0] == v[2];
+      const int i = v[0] == a ? 0 : (v[1] == a ? 1 : 2);
       int32_t last = -1;
       for (int k = 0; k < 3; ++k) {
-        const int32_t b = F(f, k);
+        const int32_t b = v[k];
         if (b > a && b != last) {
-          pairs.emplace_back(b, f);
+          // b follows a: side i; a follows b: side k
+          sides.push_back({b, f, degenerate ? -1 : (k == (i + 1) % 3 ? i : k)});
           last = b;
         }
       }
     }
-    std::sort(pairs.begin(), pairs.end());
-    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-    for (size_t s = 0; s < pairs.size();) {
-      const int32_t b = pairs[s].first;
+    for (size_t s = 1; s < sides.size(); ++s) {
+      const Side x = sides[s];
+      size_t t = s;
+      for (; t > 0 && x < sides[t - 1]; --t) {
+        sides[t] = sides[t - 1];
+      }
+      sides[t] = x;
+    }
+    for (size_t s = 0; s < sides.size();) {
+      const int32_t b = sides[s].b;
       const int32_t e = static_cast<int32_t>(adj.edge_vertices.size());
       adj.edge_vertices.push_back({static_cast<int32_t>(a), b});
-      for (; s < pairs.size() && pairs[s].first == b; ++s) {
-        const int32_t f = pairs[s].second;
+      for (; s < sides.size() && sides[s].b == b; ++s) {
+        const int32_t f = sides[s].f;
+        if (s > 0 && sides[s - 1].b == b && sides[s - 1].f == f) {
+          continue;  // a face repeating a vertex lists the edge twice
+        }
         adj.edge_faces.push_back(f);
-        // record which side of f this edge is
+        if (sides[s].k >= 0) {
+          adj.face_edges[size_t(3 * f + sides[s].k)] = e;
+          continue;
+        }
+        // a face that repeats a vertex: every side on (a, b) is this edge
         for (int k = 0; k < 3; ++k) {
           const int32_t u = F(f, k);
-          const int32_t v = F(f, (k + 1) % 3);
-          if ((u == a && v == b) || (u == b && v == a)) {
+          const int32_t w = F(f, (k + 1) % 3);
+          if ((u == a && w == b) || (u == b && w == a)) {
             adj.face_edges[size_t(3 * f + k)] = e;
           }
         }
@@ -115,19 +147,22 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
     }
   }
 
-  // sort each face's neighbours (with their edges) so the graph does not depend on edge order
-  std::vector<std::pair<int32_t, int32_t>> row;
+  // sort each face's neighbours (with their edges, by insertion: a face has few) so the graph
+  // does not depend on edge order
   for (int64_t f = 0; f < nf; ++f) {
-    const int64_t lo = adj.neighbor_offsets[size_t(f)];
-    const int64_t hi = adj.neighbor_offsets[size_t(f + 1)];
-    row.clear();
-    for (int64_t q = lo; q < hi; ++q) {
-      row.emplace_back(adj.neighbors[size_t(q)], adj.neighbor_edges[size_t(q)]);
-    }
-    std::sort(row.begin(), row.end());
-    for (int64_t q = lo; q < hi; ++q) {
-      adj.neighbors[size_t(q)] = row[size_t(q - lo)].first;
-      adj.neighbor_edges[size_t(q)] = row[size_t(q - lo)].second;
+    const size_t lo = size_t(adj.neighbor_offsets[size_t(f)]);
+    const size_t hi = size_t(adj.neighbor_offsets[size_t(f + 1)]);
+    for (size_t q = lo + 1; q < hi; ++q) {
+      const int32_t g = adj.neighbors[q], e = adj.neighbor_edges[q];
+      size_t t = q;
+      for (; t > lo && (g < adj.neighbors[t - 1] ||
+                        (g == adj.neighbors[t - 1] && e < adj.neighbor_edges[t - 1]));
+           --t) {
+        adj.neighbors[t] = adj.neighbors[t - 1];
+        adj.neighbor_edges[t] = adj.neighbor_edges[t - 1];
+      }
+      adj.neighbors[t] = g;
+      adj.neighbor_edges[t] = e;
     }
   }
   return adj;

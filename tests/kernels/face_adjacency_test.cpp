@@ -60,7 +60,8 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
       tris.emplace_back(a, a + n + 2, a + n + 1);
     }
   }
-  tris.emplace_back(5, 5, 6);
+  tris.emplace_back(5, 5, 6);  // the lower vertex repeated
+  tris.emplace_back(7, 8, 8);  // the higher vertex repeated
   MatX3i F(int(tris.size()), 3);
   for (size_t t = 0; t < tris.size(); ++t) {
     F.row(int(t)) = tris[t].transpose();
@@ -100,6 +101,31 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
         EXPECT_EQ(adj.edge_vertices[size_t(edge)][1], std::max(a, b));
       }
     }
+  }
+  // each face's neighbours: ascending, each across an edge of both, and all the faces that
+  // share an edge with it
+  for (int f = 0; f < F.rows(); ++f) {
+    std::set<std::pair<int, int>> expected;  // (neighbour, edge)
+    for (size_t e2 = 0; e2 < adj.num_edges(); ++e2) {
+      const auto first = adj.edge_faces.begin() + adj.edge_face_offsets[e2];
+      const auto last = adj.edge_faces.begin() + adj.edge_face_offsets[e2 + 1];
+      if (std::find(first, last, f) != last) {
+        for (auto g = first; g != last; ++g) {
+          if (*g != f) {
+            expected.insert({*g, int(e2)});
+          }
+        }
+      }
+    }
+    std::vector<std::pair<int, int>> got;
+    for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
+         ++q) {
+      got.emplace_back(adj.neighbors[size_t(q)], adj.neighbor_edges[size_t(q)]);
+    }
+    EXPECT_TRUE(std::is_sorted(got.begin(), got.end())) << "face " << f;
+    const std::set<std::pair<int, int>> got_set(got.begin(), got.end());
+    EXPECT_EQ(got_set, expected) << "face " << f;
+    EXPECT_EQ(got.size(), expected.size()) << "face " << f;
   }
 }
 
