@@ -28,8 +28,7 @@ struct Cluster {
   Eigen::Vector3d centroid;
   double lo, hi;  // normal·(p - centroid) over the vertices lies in [lo, hi]
   double radius;  // |p - centroid| <= radius over the vertices
-  // face normals lie within angle h of axis, kept as cos h and sin h (no trigonometry)
-  Eigen::Vector3d axis;
+  // face normals lie within angle h of the normal, kept as cos h and sin h (no trigonometry)
   double cos_h, sin_h;
   bool has_normals;  // false: no face with a normal yet
   // a few of the cluster's own vertices and face normals, the extreme ones: the spread and
@@ -41,31 +40,44 @@ struct Cluster {
   int32_t head, tail;  // member faces, linked through `next`
 };
 
-// keep (as positions in `pts`) the points extreme along n and three directions in the plane
-void select_support(const Eigen::Vector3d* pts, int n, const Eigen::Vector3d& normal,
-                    std::array<int, 8>& out, int& n_out) {
-  const Eigen::Vector3d u = normal.unitOrthogonal();
-  const Eigen::Vector3d w = normal.cross(u);
-  const Eigen::Vector3d dirs[4] = {normal, u, w, (u + w).normalized()};
-  n_out = 0;
-  for (const Eigen::Vector3d& d : dirs) {
-    int lo = 0, hi = 0;
-    double h_lo = pts[0].dot(d), h_hi = h_lo;
-    for (int i = 1; i < n; ++i) {
-      const double h = pts[i].dot(d);
-      if (h < h_lo) {
-        h_lo = h;
-        lo = i;
+// the points extreme along a plane's normal and three directions in the plane, met one at a
+// time (the first of equals kept)
+class ExtremePoints {
+ public:
+  explicit ExtremePoints(const Eigen::Vector3d& normal) {
+    const Eigen::Vector3d u = normal.unitOrthogonal();
+    const Eigen::Vector3d w = normal.cross(u);
+    dirs_ = {normal, u, w, (u + w).normalized()};
+  }
+
+  // meet point p, known by id
+  void add(const Eigen::Vector3d& p, int32_t id) {
+    for (size_t d = 0; d < 4; ++d) {
+      const double h = p.dot(dirs_[d]);
+      if (!any_ || h < lo_[d]) {
+        lo_[d] = h;
+        ids_[2 * d] = id;
       }
-      if (h > h_hi) {
-        h_hi = h;
-        hi = i;
+      if (!any_ || h > hi_[d]) {
+        hi_[d] = h;
+        ids_[2 * d + 1] = id;
       }
     }
-    out[size_t(n_out++)] = lo;
-    out[size_t(n_out++)] = hi;
+    any_ = true;
   }
-}
+
+  // the ids kept (lowest and highest along each direction), into out; returns their number
+  int32_t write(std::array<int32_t, 8>& out) const {
+    out = ids_;
+    return any_ ? 8 : 0;
+  }
+
+ private:
+  std::array<Eigen::Vector3d, 4> dirs_;
+  std::array<double, 4> lo_{}, hi_{};
+  std::array<int32_t, 8> ids_{};
+  bool any_ = false;
+};
 
 // keep (as positions in `ns`) the face normals farthest from n
 void select_normals(const Eigen::Vector3d* ns, int n, const Eigen::Vector3d& normal,
@@ -140,7 +152,6 @@ Angle larger(Angle a, Angle b) { return a.c <= b.c ? a : b; }
 // normal, the radius about the centroid, the half-angle of its face normals' cone
 void set_plane(Cluster& X, const Fit& m, double lo, double hi, double radius, Angle half) {
   X.normal = m.normal;
-  X.axis = m.normal;
   X.centroid = m.centroid;
   X.lo = lo;
   X.hi = hi;
@@ -295,7 +306,6 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       c.centroid = s / 3.0;
       c.normal = area > 0 ? Eigen::Vector3d(cross.normalized()) : Eigen::Vector3d::UnitZ();
       c.ns = area > 0 ? Eigen::Vector3d(area * c.normal) : Eigen::Vector3d::Zero();
-      c.axis = c.normal;
       c.cos_h = 1;
       c.sin_h = 0;
       c.has_normals = area > 0;
@@ -406,9 +416,6 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   std::atomic<int64_t> patch_merges{0};
   parallel_for_ranges(
       size_t(0), patch_roots.size(), size_t(16), [&](const IndexRange<size_t>& range) {
-        std::vector<Eigen::Vector3d> pts;
-        std::vector<int32_t> pts_id;
-        std::vector<std::pair<double, int32_t>> nrm;
         for (size_t i = range.begin(); i < range.end(); ++i) {
           const int32_t r = patch_roots[i];
           Cluster& P = clusters[size_t(r)];
@@ -424,11 +431,13 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
             ns += X.ns;
           }
           const Fit m = fit(area, m1, m2, ns, inv_t2);
-          // its exact slab, radius and largest face angle about the fitted plane
+          // its exact slab, radius and largest face angle about the fitted plane, and the
+          // extreme vertices and farthest face normals (the lowest (cos, face) pairs), as a
+          // merge would keep them
           double lo = 0, hi = 0, radius = 0, min_cos = 1;
-          pts.clear();
-          pts_id.clear();
-          nrm.clear();
+          ExtremePoints extremes(m.normal);
+          std::array<std::pair<double, int32_t>, 4> far;
+          size_t n_far = 0;
           for (int32_t f = P.head; f >= 0; f = next[size_t(f)]) {
             for (int k = 0; k < 3; ++k) {
               const Eigen::Vector3d p = V.row(F(f, k)).transpose();
@@ -436,12 +445,17 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
               lo = std::min(lo, h);
               hi = std::max(hi, h);
               radius = std::max(radius, (p - m.centroid).norm());
-              pts.push_back(p);
-              pts_id.push_back(F(f, k));
+              extremes.add(p, F(f, k));
             }
-            const double c = m.normal.dot(face_normal[size_t(f)]);
-            min_cos = std::min(min_cos, c);
-            nrm.emplace_back(c, f);
+            const std::pair<double, int32_t> c{m.normal.dot(face_normal[size_t(f)]), f};
+            min_cos = std::min(min_cos, c.first);
+            if (n_far < far.size() || c < far[n_far - 1]) {
+              size_t t = n_far < far.size() ? n_far++ : n_far - 1;
+              for (; t > 0 && c < far[t - 1]; --t) {
+                far[t] = far[t - 1];
+              }
+              far[t] = c;
+            }
           }
           if (hi - lo > options.thickness || min_cos < cos_max_angle) {
             // a patch that crept past the bounds along many faces: every face its own cluster
@@ -452,20 +466,11 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
             }
             continue;
           }
-          // the extreme vertices and the farthest face normals, as a merge would keep them
-          std::array<int, 8> keep_pts;
-          int n_keep_pts = 0;
-          select_support(pts.data(), int(pts.size()), m.normal, keep_pts, n_keep_pts);
-          for (int k = 0; k < n_keep_pts; ++k) {
-            P.support[size_t(k)] = pts_id[size_t(keep_pts[size_t(k)])];
+          P.n_support = extremes.write(P.support);
+          for (size_t k = 0; k < n_far; ++k) {
+            P.normals[k] = far[k].second;
           }
-          P.n_support = n_keep_pts;
-          const size_t n_keep_nrm = std::min<size_t>(4, nrm.size());
-          std::partial_sort(nrm.begin(), nrm.begin() + std::ptrdiff_t(n_keep_nrm), nrm.end());
-          for (size_t k = 0; k < n_keep_nrm; ++k) {
-            P.normals[k] = nrm[k].second;
-          }
-          P.n_normals = int32_t(n_keep_nrm);
+          P.n_normals = int32_t(n_far);
           P.area = area;
           P.m1 = m1;
           P.m2 = m2;
@@ -639,7 +644,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       Angle half;
       for (const Cluster* X : {&A, &B}) {
         if (X->has_normals) {
-          half = larger(half, add(angle_of(m.normal, X->axis), {X->cos_h, X->sin_h}));
+          half = larger(half, add(angle_of(m.normal, X->normal), {X->cos_h, X->sin_h}));
         }
       }
       const bool has_normals = A.has_normals || B.has_normals;
@@ -662,15 +667,14 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       }
 
       // merge the higher-numbered cluster into the lower
-      std::array<int, 8> keep_pts;
-      std::array<int, 4> keep_nrm;
-      int n_keep_pts = 0, n_keep_nrm = 0;
-      select_support(pts.data(), n_pts, m.normal, keep_pts, n_keep_pts);
-      select_normals(nrm.data(), n_nrm, m.normal, keep_nrm, n_keep_nrm);
-      for (int i = 0; i < n_keep_pts; ++i) {
-        A.support[size_t(i)] = pts_id[size_t(keep_pts[size_t(i)])];
+      ExtremePoints extremes(m.normal);
+      for (int i = 0; i < n_pts; ++i) {
+        extremes.add(pts[size_t(i)], pts_id[size_t(i)]);
       }
-      A.n_support = n_keep_pts;
+      A.n_support = extremes.write(A.support);
+      std::array<int, 4> keep_nrm;
+      int n_keep_nrm = 0;
+      select_normals(nrm.data(), n_nrm, m.normal, keep_nrm, n_keep_nrm);
       for (int i = 0; i < n_keep_nrm; ++i) {
         A.normals[size_t(i)] = nrm_id[size_t(keep_nrm[size_t(i)])];
       }
