@@ -284,46 +284,58 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     V.rowwise() -= o;
   }
 
-  // one cluster per face, with exact moments of the triangle (the faces in parallel: the
-  // storage is left unwritten until then, as first writes cost page faults)
+  // the unit normal of each face (zero for a face of zero area), in parallel
+  std::vector<Eigen::Vector3d> face_normal(static_cast<size_t>(nf));
+  parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+      const Eigen::Vector3d cross = (b - a).cross(d - a);
+      face_normal[size_t(f)] =
+          0.5 * cross.norm() > 0 ? Eigen::Vector3d(cross.normalized()) : Eigen::Vector3d::Zero();
+    }
+  });
+  // the exact area moments of face f's triangle: area, ∫ p dA, ∫ p pᵀ dA, A n
+  auto face_moments = [&](int32_t f, double& area, Eigen::Vector3d& m1, Eigen::Matrix3d& m2,
+                          Eigen::Vector3d& ns) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+    area = 0.5 * (b - a).cross(d - a).norm();
+    const Eigen::Vector3d s = a + b + d;
+    m1 = area * s / 3.0;
+    m2 = area / 12.0 *
+         (a * a.transpose() + b * b.transpose() + d * d.transpose() + s * s.transpose());
+    ns = area * face_normal[size_t(f)];
+  };
+
+  // the clusters, by their lowest face; a face's entry is written only when the face starts as
+  // a cluster of its own or roots a coplanar patch (first writes cost page faults)
   const std::unique_ptr<Cluster[]> clusters =
       std::make_unique_for_overwrite<Cluster[]>(static_cast<size_t>(nf));
   DisjointSets sets(static_cast<size_t>(nf));
-  std::vector<int32_t> next(static_cast<size_t>(nf), -1);             // member lists
-  std::vector<Eigen::Vector3d> face_normal(static_cast<size_t>(nf));  // unit, or zero
-
-  parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
-    for (int32_t f = range.begin(); f < range.end(); ++f) {
-      Cluster& c = clusters[size_t(f)];
-      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
-      const Eigen::Vector3d cross = (b - a).cross(d - a);
-      const double area = 0.5 * cross.norm();
-      const Eigen::Vector3d s = a + b + d;
-      c.area = area;
-      c.m1 = area * s / 3.0;
-      c.m2 = area / 12.0 *
-             (a * a.transpose() + b * b.transpose() + d * d.transpose() + s * s.transpose());
-      c.centroid = s / 3.0;
-      c.normal = area > 0 ? Eigen::Vector3d(cross.normalized()) : Eigen::Vector3d::UnitZ();
-      c.ns = area > 0 ? Eigen::Vector3d(area * c.normal) : Eigen::Vector3d::Zero();
-      c.cos_h = 1;
-      c.sin_h = 0;
-      c.has_normals = area > 0;
-      c.radius =
-          std::max({(a - c.centroid).norm(), (b - c.centroid).norm(), (d - c.centroid).norm()});
-      // a face without a plane of its own bounds its slab by the radius
-      c.lo = area > 0 ? 0.0 : -c.radius;
-      c.hi = area > 0 ? 0.0 : c.radius;
-      for (int k = 0; k < 3; ++k) {
-        c.support[size_t(k)] = F(f, k);
-      }
-      c.n_support = 3;
-      face_normal[size_t(f)] = area > 0 ? c.normal : Eigen::Vector3d::Zero();
-      c.normals[0] = f;
-      c.n_normals = area > 0 ? 1 : 0;
-      c.head = c.tail = f;
+  std::vector<int32_t> next(static_cast<size_t>(nf), -1);  // member lists
+  // face f as a cluster of its own
+  auto init_face = [&](int32_t f) {
+    Cluster& c = clusters[size_t(f)];
+    face_moments(f, c.area, c.m1, c.m2, c.ns);
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+    const bool has_normal = c.area > 0;
+    c.centroid = (a + b + d) / 3.0;
+    c.normal = has_normal ? face_normal[size_t(f)] : Eigen::Vector3d::UnitZ();
+    c.cos_h = 1;
+    c.sin_h = 0;
+    c.has_normals = has_normal;
+    c.radius =
+        std::max({(a - c.centroid).norm(), (b - c.centroid).norm(), (d - c.centroid).norm()});
+    // a face without a plane of its own bounds its slab by the radius
+    c.lo = has_normal ? 0.0 : -c.radius;
+    c.hi = has_normal ? 0.0 : c.radius;
+    for (int k = 0; k < 3; ++k) {
+      c.support[size_t(k)] = F(f, k);
     }
-  });
+    c.n_support = 3;
+    c.normals[0] = f;
+    c.n_normals = has_normal ? 1 : 0;
+    c.head = c.tail = f;
+  };
   auto find = [&](int32_t x) { return sets.find(x); };
   auto merged_fit = [&](const Cluster& A, const Cluster& B) {
     return fit(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns, inv_t2);
@@ -351,10 +363,9 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
         hi = std::max(hi, h);
         radius = std::max(radius, p.norm());
       }
-      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
-      const Eigen::Vector3d cross = (b - a).cross(d - a);
-      if (cross.norm() > 0) {
-        min_cos = std::min(min_cos, n.dot(cross.normalized()));
+      const Eigen::Vector3d& n_f = face_normal[size_t(f)];
+      if (n_f.x() != 0 || n_f.y() != 0 || n_f.z() != 0) {  // (zero: a face of zero area)
+        min_cos = std::min(min_cos, n.dot(n_f));
       }
     }
   };
@@ -399,13 +410,15 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   // its bounds measured exactly; a patch that (by creeping along many faces) breaks the bounds
   // stays as single faces
   std::vector<int32_t> patch_size(size_t(nf), 0);
+  std::vector<int32_t> patch_tail(
+      static_cast<size_t>(nf));  // (set for roots: a root is its lowest face)
   for (int32_t f = 0; f < nf; ++f) {
     const int32_t r = flat.find(f);
     ++patch_size[size_t(r)];
     if (r != f) {
-      next[size_t(clusters[size_t(r)].tail)] = f;
-      clusters[size_t(r)].tail = f;
+      next[size_t(patch_tail[size_t(r)])] = f;
     }
+    patch_tail[size_t(r)] = f;
   }
   std::vector<int32_t> patch_roots;
   for (int32_t r = 0; r < nf; ++r) {
@@ -414,6 +427,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     }
   }
   std::atomic<int64_t> patch_merges{0};
+  std::vector<uint8_t> in_patch(size_t(nf), 0);  // a face of a patch kept as one cluster
   parallel_for_ranges(
       size_t(0), patch_roots.size(), size_t(16), [&](const IndexRange<size_t>& range) {
         for (size_t i = range.begin(); i < range.end(); ++i) {
@@ -423,12 +437,15 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
           double area = 0;
           Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
           Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();
-          for (int32_t f = P.head; f >= 0; f = next[size_t(f)]) {
-            const Cluster& X = clusters[size_t(f)];
-            area += X.area;
-            m1 += X.m1;
-            m2 += X.m2;
-            ns += X.ns;
+          for (int32_t f = r; f >= 0; f = next[size_t(f)]) {
+            double f_area;
+            Eigen::Vector3d f_m1, f_ns;
+            Eigen::Matrix3d f_m2;
+            face_moments(f, f_area, f_m1, f_m2, f_ns);
+            area += f_area;
+            m1 += f_m1;
+            m2 += f_m2;
+            ns += f_ns;
           }
           const Fit m = fit(area, m1, m2, ns, inv_t2);
           // its exact slab, radius and largest face angle about the fitted plane, and the
@@ -438,7 +455,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
           ExtremePoints extremes(m.normal);
           std::array<std::pair<double, int32_t>, 4> far;
           size_t n_far = 0;
-          for (int32_t f = P.head; f >= 0; f = next[size_t(f)]) {
+          for (int32_t f = r; f >= 0; f = next[size_t(f)]) {
             for (int k = 0; k < 3; ++k) {
               const Eigen::Vector3d p = V.row(F(f, k)).transpose();
               const double h = m.normal.dot(p - m.centroid);
@@ -459,10 +476,9 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
           }
           if (hi - lo > options.thickness || min_cos < cos_max_angle) {
             // a patch that crept past the bounds along many faces: every face its own cluster
-            for (int32_t f = P.head, g; f >= 0; f = g) {
+            for (int32_t f = r, g; f >= 0; f = g) {
               g = next[size_t(f)];
               next[size_t(f)] = -1;
-              clusters[size_t(f)].tail = f;
             }
             continue;
           }
@@ -478,12 +494,24 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
           set_plane(P, m, lo, hi, radius,
                     {min_cos, std::sqrt(std::max(0.0, 1 - min_cos * min_cos))});
           P.has_normals = true;
-          for (int32_t f = next[size_t(P.head)]; f >= 0; f = next[size_t(f)]) {
+          P.head = r;
+          P.tail = patch_tail[size_t(r)];
+          in_patch[size_t(r)] = 1;
+          for (int32_t f = next[size_t(r)]; f >= 0; f = next[size_t(f)]) {
             sets.attach(f, r);
+            in_patch[size_t(f)] = 1;
           }
           patch_merges += patch_size[size_t(r)] - 1;
         }
       });
+  // every other face as a cluster of its own
+  parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      if (!in_patch[size_t(f)]) {
+        init_face(f);
+      }
+    }
+  });
 
   // parts of the dual graph, by a spatial split of the face centroids: their number depends on
   // the mesh's size only, never on the threads, so the result is the same for any thread count
