@@ -517,28 +517,53 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   // the mesh's size only, never on the threads, so the result is the same for any thread count
   const int num_parts = planar_cluster_parts(nf);
   MatX3d centroids(nf, 3);
-  for (int32_t f = 0; f < nf; ++f) {
-    centroids.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
-  }
+  parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      centroids.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
+    }
+  });
   std::vector<int32_t> part = spatial_partition(centroids, num_parts);
-  // a coplanar patch lies in the part of its lowest face
+  // a coplanar patch lies in the part of its lowest face (only faces under a root change)
+  parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      part[size_t(f)] = part[size_t(sets.root(f))];
+    }
+  });
+  // the faces of each part, ascending
+  std::vector<int64_t> part_offsets(size_t(num_parts) + 1, 0);
   for (int32_t f = 0; f < nf; ++f) {
-    part[size_t(f)] = part[size_t(find(f))];
+    ++part_offsets[size_t(part[size_t(f)]) + 1];
+  }
+  for (size_t p = 0; p < size_t(num_parts); ++p) {
+    part_offsets[p + 1] += part_offsets[p];
+  }
+  std::vector<int32_t> part_faces(static_cast<size_t>(nf));
+  {
+    std::vector<int64_t> fill(part_offsets.begin(), part_offsets.end() - 1);
+    for (int32_t f = 0; f < nf; ++f) {
+      part_faces[size_t(fill[size_t(part[size_t(f)])]++)] = f;
+    }
   }
 
-  // each dual-graph edge once, within its part or across parts
+  // each dual-graph edge once, within its part or to another part, the parts at once
   std::vector<std::vector<std::pair<int32_t, int32_t>>> inside(static_cast<size_t>(num_parts));
-  std::vector<std::pair<int32_t, int32_t>> across;
-  for (int32_t f = 0; f < nf; ++f) {
-    for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
-         ++q) {
-      const int32_t g = adj.neighbors[size_t(q)];
-      if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g) &&
-          find(f) != find(g)) {
-        (part[size_t(f)] == part[size_t(g)] ? inside[size_t(part[size_t(f)])] : across)
-            .emplace_back(f, g);
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> border(static_cast<size_t>(num_parts));
+  parallel_for(0, num_parts, [&](int p) {
+    for (int64_t i = part_offsets[size_t(p)]; i < part_offsets[size_t(p) + 1]; ++i) {
+      const int32_t f = part_faces[size_t(i)];
+      for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
+           ++q) {
+        const int32_t g = adj.neighbors[size_t(q)];
+        if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g) &&
+            sets.root(f) != sets.root(g)) {
+          (part[size_t(g)] == p ? inside : border)[size_t(p)].emplace_back(f, g);
+        }
       }
     }
+  });
+  std::vector<std::pair<int32_t, int32_t>> across;
+  for (const auto& pairs : border) {
+    across.insert(across.end(), pairs.begin(), pairs.end());
   }
 
   // cluster versions (merges made into each), for the memo of refused pairs

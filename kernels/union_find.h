@@ -24,6 +24,14 @@ class DisjointSets {
     return x;
   }
 
+  /// The root of x's set, without shortening paths (safe beside other readers).
+  int32_t root(int32_t x) const {
+    while (parent_[size_t(x)] != x) {
+      x = parent_[size_t(x)];
+    }
+    return x;
+  }
+
   /// Join the sets of a and b; returns the joined set's root.
   int32_t unite(int32_t a, int32_t b) {
     a = find(a);
