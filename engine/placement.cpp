@@ -90,6 +90,15 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
   clearance_.resize(nc);
 }
 
+const CollisionMesh& PlacementModel::hull_collision() const {
+  std::call_once(hull_collision_once_, [&] {
+    hull_facets();  // makes hull_
+    hull_collision_ =
+        std::make_unique<CollisionMesh>(model_.mesh.V, hull_, CollisionMesh::ConvexHull{});
+  });
+  return *hull_collision_;
+}
+
 const std::vector<Cluster>& PlacementModel::hull_facets() const {
   std::call_once(facets_once_, [&] {
     const Mesh& mesh = model_.mesh;
@@ -689,11 +698,11 @@ void finish(const PlacementModel& object, const PlacementModel& env, const Candi
   p.q_reach = reached.q;
   p.q_preplace = reached.q_pre;
   p.reach_by_map = by_map;
-  p.clearance = options.clearance
-                    ? mesh_distance(object.collision(), X_WO_lifted,
-                                    env.clearance_mesh(e.id, kind == PlacementKind::kRest),
-                                    Eigen::Isometry3d::Identity())
-                    : std::numeric_limits<double>::quiet_NaN();
+  p.clearance = options.clearance ? mesh_distance_via_hull(
+                                        object.collision(), object.hull_collision(), X_WO_lifted,
+                                        env.clearance_mesh(e.id, kind == PlacementKind::kRest),
+                                        Eigen::Isometry3d::Identity())
+                                  : std::numeric_limits<double>::quiet_NaN();
 }
 
 Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const Candidate& c,

@@ -56,6 +56,9 @@ class PlacementModel {
   const ClusteredModel& clusters() const { return clusters_; }
   const RayScene& rays() const { return rays_; }
   const CollisionMesh& collision() const { return collision_; }
+  /// The collision tree of the model's convex hull, over the model's own vertices (what
+  /// mesh_distance_via_hull needs to measure clearance sooner), made on first use.
+  const CollisionMesh& hull_collision() const;
 
   /// Contact candidate c: a cluster (c below the cluster count) or a hull facet (numbered on
   /// after the clusters: c - clusters().clusters.size() indexes hull_facets()).
@@ -116,6 +119,8 @@ class PlacementModel {
   mutable MatX3i hull_;                                        // the convex hull's triangles
   mutable std::vector<Cluster> facets_;                        // its usable facets
   mutable std::vector<std::vector<int32_t>> facet_triangles_;  // rows of hull_ per facet
+  mutable std::once_flag hull_collision_once_;
+  mutable std::unique_ptr<CollisionMesh> hull_collision_;  // the tree of hull_
   mutable std::unique_ptr<std::once_flag[]> facet_sample_once_;
   mutable std::vector<std::vector<SurfaceSample>> facet_samples_;
   std::vector<Eigen::Vector3d> face_normals_;  // #F, made once: rays ask for them by the million

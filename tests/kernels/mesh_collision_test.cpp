@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
+#include "kernels/convex_hull_3d.h"
 #include "tests/kernels/test_meshes.h"
 
 namespace plinth {
@@ -59,6 +62,79 @@ TEST(MeshCollision, AFaceSubsetLeavesTheOthersOut) {
       meshes_collide(none, Eigen::Isometry3d::Identity(), cube, Eigen::Isometry3d::Identity()));
   EXPECT_TRUE(std::isinf(
       mesh_distance(none, Eigen::Isometry3d::Identity(), cube, Eigen::Isometry3d::Identity())));
+}
+
+// the distance between two disjoint axis-aligned boxes
+double box_distance(const Eigen::Vector3d& lo_a, const Eigen::Vector3d& hi_a,
+                    const Eigen::Vector3d& lo_b, const Eigen::Vector3d& hi_b) {
+  const Eigen::Vector3d gap = (lo_b - hi_a).cwiseMax(lo_a - hi_b).cwiseMax(Eigen::Vector3d::Zero());
+  return gap.norm();
+}
+
+TEST(MeshCollision, DistanceThroughTheHullKeepsTheTolerance) {
+  // the object: two unit cubes 2 apart, one mesh (its hull spans the gap between them)
+  MatX3d Vc;
+  MatX3i Fc;
+  test::unit_cube(Vc, Fc);
+  MatX3d V(16, 3);
+  V << Vc, Vc.rowwise() + Eigen::RowVector3d(3, 0, 0);
+  MatX3i F(24, 3);
+  F << Fc, Fc.array() + 8;
+  const CollisionMesh object(V, F);
+  const CollisionMesh hull(V, convex_hull_3d(V), CollisionMesh::ConvexHull{});
+  ASSERT_GT(hull.triangles(), 0);
+  // the other: a cube of side 0.5
+  const MatX3d Vs = Vc * 0.5;
+  const CollisionMesh small(Vs, Fc);
+
+  // the whole scene turned and moved (the distance must not change), the small cube at random
+  // places clear of both cubes: in the gap (inside the hull, where its bound is loose), beside,
+  // above; the answer is never below the true distance and within 2% or 0.5 mm above it
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  X_WO.translation() = Eigen::Vector3d(0.3, -2, 5);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-2, 6), uyz(-2, 3);
+  int in_gap = 0, tried = 0;
+  while (tried < 300) {
+    const Eigen::Vector3d t(ux(rng), uyz(rng), uyz(rng));
+    const Eigen::Vector3d lo = t, hi = t + Eigen::Vector3d::Constant(0.5);
+    const double d =
+        std::min(box_distance(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(), lo, hi),
+                 box_distance(Eigen::Vector3d(3, 0, 0), Eigen::Vector3d(4, 1, 1), lo, hi));
+    if (d < 1e-3) {
+      continue;  // touching or overlapping: not a clearance
+    }
+    ++tried;
+    in_gap += (lo.x() > 1 && hi.x() < 3) ? 1 : 0;
+    Eigen::Isometry3d X_WS = X_WO;
+    X_WS.translate(t);
+    const double got = mesh_distance_via_hull(object, hull, X_WO, small, X_WS);
+    EXPECT_GE(got, d - 1e-9) << "at " << t.transpose();
+    EXPECT_LE(got, 1.02 * d + 5e-4) << "at " << t.transpose();
+  }
+  EXPECT_GT(in_gap, 0);
+
+  // two pieces: one off the hull's corner (4, 1, 1), where the hull's distance (0.17) is a
+  // corner's and so looks final, and one in the gap, inside the hull, 0.4 from the hull's faces
+  // but 0.1 from the first cube: the answer is the hidden piece's
+  MatX3d Vp(16, 3);
+  Vp << (Vc * 0.2).rowwise() + Eigen::RowVector3d(4.1, 1.1, 1.1),
+      (Vc * 0.2).rowwise() + Eigen::RowVector3d(1.1, 0.4, 0.4);
+  const CollisionMesh pieces(Vp, F);
+  EXPECT_NEAR(mesh_distance_via_hull(object, hull, X_WO, pieces, X_WO), 0.1, 5e-4);
+  // without the hidden piece: the corner's distance, through the hull alone
+  const std::vector<int32_t> first = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
+  const CollisionMesh corner(Vp, F, first);
+  EXPECT_NEAR(mesh_distance_via_hull(object, hull, X_WO, corner, X_WO), std::sqrt(3 * 0.01), 5e-4);
+
+  // no hull triangles (a flat object): the plain query; no object: infinitely far
+  const CollisionMesh none(V, F, std::span<const int32_t>{});
+  EXPECT_NEAR(
+      mesh_distance_via_hull(object, none, Eigen::Isometry3d::Identity(), small, shifted(5, 0, 0)),
+      1.0, 5e-4);
+  EXPECT_TRUE(std::isinf(
+      mesh_distance_via_hull(none, hull, Eigen::Isometry3d::Identity(), small, shifted(5, 0, 0))));
 }
 
 }  // namespace
