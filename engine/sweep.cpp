@@ -425,6 +425,9 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
   std::vector<std::shared_ptr<const PlacementModel>> models(n);
   std::vector<ModelRow> rows(n);
   parallel_for(size_t(0), n, [&](size_t i) {
+    if (stop != nullptr && stop->load()) {
+      return;  // asked to stop: no more models load
+    }
     ModelRow& row = rows[i];
     const bool object = i < n_objects;
     row.id = int32_t(object ? i : i - n_objects);
@@ -448,6 +451,12 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
       row.error = error.what();
     }
   });
+  // asked to stop while the models loaded: nothing is written, no job counted (a rerun starts
+  // the sweep afresh)
+  if (stop != nullptr && stop->load()) {
+    summary.stopped = true;
+    return summary;
+  }
   summary.models = int64_t(n);
   for (const ModelRow& row : rows) {
     summary.failed_models += row.error.empty() ? 0 : 1;

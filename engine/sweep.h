@@ -83,7 +83,8 @@ struct SweepSummary {
   int64_t jobs = 0, skipped = 0, ran = 0, failed = 0, found = 0;  ///< of this shard
   int64_t models = 0, failed_models = 0;
   double time_s = 0;
-  bool stopped = false;  ///< asked to stop before every job ran (what ran is committed)
+  bool stopped = false;  ///< asked to stop before every job ran (what ran is committed); when
+                         ///< asked while the models loaded, no job is counted (jobs is 0)
 };
 
 /// The expansion of sweep paths: a folder of objects becomes its model files (recursively,

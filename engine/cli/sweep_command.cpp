@@ -28,6 +28,13 @@ namespace {
 
 // what a stopped sweep says, and its exit code (128 + SIGTERM, as a terminated process's)
 int stopped_exit(const SweepSummary& s, const std::string& db) {
+  if (s.sweep_jobs == 0) {
+    std::fprintf(stderr,
+                 "plinth: stopped by a signal while the models loaded: 0 jobs of this run "
+                 "committed to %s; rerun the same command to resume\n",
+                 db.c_str());
+    return kStoppedExit;
+  }
   std::fprintf(stderr,
                "plinth: stopped by a signal: %lld jobs of this run committed to %s, %lld left; "
                "rerun the same command to resume\n",
@@ -128,12 +135,13 @@ int run_rank(SweepSpec spec, const std::string& db, int threads, const SweepExpo
   SweepSummary s;
   int code = 0;
   try {
+    // a stop request from here on ends the rank cleanly
+    const StopOnSignals signals;
     ResultStore store(rank_store_path(db, world.rank(), world.size()));
     std::function<void(const SweepProgress&)> progress;
     if (world.rank() == 0) {
       progress = progress_printer(label + ": ");
     }
-    const StopOnSignals signals;
     s = run_sweep(spec, store, progress, &stop_requested);
     if (s.stopped) {
       code = stopped_exit(s, rank_store_path(db, world.rank(), world.size()));
@@ -202,13 +210,16 @@ int run_sweep_command(SweepSpec spec, const std::string& db, int threads,
   }
   // else one process (the whole sweep or one shard)
   const auto limit = thread_limit(threads, 1);
-  ResultStore store(db);
+  // a stop request from here on (the store opening, the models loading) ends the run cleanly
   SweepSummary s;
-  try {
+  {
     const StopOnSignals signals;
-    s = run_sweep(spec, store, progress_printer(""), &stop_requested);
-  } catch (const InputError& e) {
-    throw with_resume_hint(e);
+    ResultStore store(db);
+    try {
+      s = run_sweep(spec, store, progress_printer(""), &stop_requested);
+    } catch (const InputError& e) {
+      throw with_resume_hint(e);
+    }
   }
   if (s.stopped) {
     return stopped_exit(s, db);

@@ -118,6 +118,29 @@ TEST(Sweep, ARerunResumesAndComputesOnlyWhatIsMissing) {
   EXPECT_EQ(rows_without_times(db, "jobs"), complete);
 }
 
+// asked to stop before the models have loaded (a signal at start-up): no model loads, nothing
+// is written, no job is counted; a rerun then makes the whole store
+TEST(Sweep, AStopWhileTheModelsLoadWritesNothing) {
+  const fs::path whole = test::temp_dir() / "stop_whole.db";
+  run_into(small_sweep(), whole);
+  const fs::path db = test::temp_dir() / "stop_loading.db";
+  {
+    ResultStore store(db);
+    const std::atomic<bool> stop{true};
+    const SweepSummary s = run_sweep(small_sweep(), store, {}, &stop);
+    EXPECT_TRUE(s.stopped);
+    EXPECT_EQ(s.sweep_jobs, 0);
+    EXPECT_EQ(s.ran, 0);
+    EXPECT_EQ(store.job_count(), 0);
+    EXPECT_TRUE(store.models().empty());
+    EXPECT_TRUE(store.value("fingerprint").empty());
+  }
+  const SweepSummary rerun = run_into(small_sweep(), db);
+  EXPECT_FALSE(rerun.stopped);
+  EXPECT_EQ(rerun.skipped, 0);
+  EXPECT_EQ(rows_without_times(db, "jobs"), rows_without_times(whole, "jobs"));
+}
+
 TEST(Sweep, ShardsMergedEqualTheWholeSweep) {
   const fs::path whole = test::temp_dir() / "whole.db";
   const SweepSummary all = run_into(small_sweep(), whole);

@@ -410,7 +410,7 @@ TEST(Cli, ReachMapBuildsInspectsChecksAndAnswersPlace) {
 
 // the sweep the interruption tests stop and resume (a few seconds), its store's path to follow
 constexpr char kInterruptedSweep[] =
-    "sweep --objects gen:cube gen:mug gen:box --envs gen:table gen:shelf --clicks grid:0.1 "
+    "sweep --objects gen:cube gen:mug gen:box --envs gen:table gen:shelf --clicks grid:0.04 "
     "--no-clearance --batch 4 --threads 2 --db ";
 
 // run kInterruptedSweep uninterrupted into `db`; returns its wall time, seconds
