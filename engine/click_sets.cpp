@@ -10,7 +10,8 @@
 namespace plinth {
 namespace {
 
-constexpr double kRoomAbove = 0.01;  // metres of free space a grid click needs above it
+constexpr double kRoomAbove = 0.01;  // metres of free space a click needs above it
+constexpr double kClickLift = 1e-3;  // a random click's room is looked for from this high up
 
 // a number of the click set's text, or an error naming it
 double number(const std::string& text, const std::string& what) {
@@ -175,8 +176,15 @@ std::vector<Eigen::Vector3d> clicks_for(const PlacementModel& env, const ClickSe
     return set.points;
   }
   if (set.kind == ClickSet::Kind::kRandom) {
+    // the room a grid click needs: not inside a closed part (a leg's top under its board), and
+    // nothing within 1 cm above
+    const Eigen::Vector3d up = -gravity_W.normalized();
+    const auto room_above = [&](const Eigen::Vector3d& p) {
+      const Eigen::Vector3d q = p + kClickLift * up;
+      return !env.inside_solid(q) && env.rays().intersect(q, up, kRoomAbove - kClickLift).face < 0;
+    };
     return sample_clicks(mesh, set.count, gravity_W, set.max_slope,
-                         set.seed + 0x9e3779b97f4a7c15ull * uint64_t(env_index));
+                         set.seed + 0x9e3779b97f4a7c15ull * uint64_t(env_index), room_above);
   }
   // the grid's frame: up against gravity, two axes across it
   const GravityFrame frame = gravity_frame(gravity_W);

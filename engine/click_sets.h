@@ -55,7 +55,9 @@ GravityFrame gravity_frame(const Eigen::Vector3d& gravity_W);
 /// environment's box seen along gravity (clipped to the region; cells centred on the box), each
 /// line's ray down through the whole box, a click on every face it crosses that faces up within
 /// max_slope with at least 1 cm free above it (every level of a shelf, not a leg's top under its
-/// board); random: sample_clicks with the seed mixed with env_index.
+/// board); random: sample_clicks with the seed mixed with env_index, keeping the points with
+/// the same room above (1 mm above them is outside every closed part, and nothing lies within
+/// 1 cm above), so that no click lands on a face hidden under another part.
 std::vector<Eigen::Vector3d> clicks_for(const PlacementModel& env, const ClickSet& set,
                                         const Eigen::Vector3d& gravity_W, int env_index);
 

@@ -22,9 +22,9 @@ double unit(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> sample_clicks(const Mesh& mesh, int n,
-                                           const Eigen::Vector3d& gravity_W, double max_slope,
-                                           uint64_t seed) {
+std::vector<Eigen::Vector3d> sample_clicks(
+    const Mesh& mesh, int n, const Eigen::Vector3d& gravity_W, double max_slope, uint64_t seed,
+    const std::function<bool(const Eigen::Vector3d&)>& keep) {
   // the upward faces and their cumulative area
   const Eigen::Vector3d up = -gravity_W.normalized();
   const double min_cos = std::cos(max_slope);
@@ -46,9 +46,10 @@ std::vector<Eigen::Vector3d> sample_clicks(const Mesh& mesh, int n,
   if (faces.empty()) {
     return clicks;
   }
-  // area-weighted faces, uniform points on them
+  // area-weighted faces, uniform points on them (those `keep` refuses drawn again)
   std::mt19937_64 rng(seed);
-  for (int k = 0; k < n; ++k) {
+  const int64_t max_draws = keep ? 100 * int64_t(n) : int64_t(n);
+  for (int64_t draw = 0; draw < max_draws && int64_t(clicks.size()) < n; ++draw) {
     const double t = unit(rng) * total;
     const size_t i = std::min(
         size_t(std::upper_bound(cumulative.begin(), cumulative.end(), t) - cumulative.begin()),
@@ -61,7 +62,10 @@ std::vector<Eigen::Vector3d> sample_clicks(const Mesh& mesh, int n,
     const int32_t f = faces[i];
     const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
                           c = mesh.V.row(mesh.F(f, 2));
-    clicks.push_back(a + u * (b - a) + v * (c - a));
+    const Eigen::Vector3d p = a + u * (b - a) + v * (c - a);
+    if (!keep || keep(p)) {
+      clicks.push_back(p);
+    }
   }
   return clicks;
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -18,10 +19,11 @@ namespace plinth {
 
 /// Clicks on a surface: n points on faces whose outward normal is within max_slope of up
 /// (against gravity_W), chosen with probability proportional to face area, from a fixed seed
-/// (the same clicks on every machine). Fewer than n (none) when no face faces up.
-std::vector<Eigen::Vector3d> sample_clicks(const Mesh& mesh, int n,
-                                           const Eigen::Vector3d& gravity_W, double max_slope,
-                                           uint64_t seed);
+/// (the same clicks on every machine). With `keep`, a point it refuses is drawn again, up to
+/// 100 n draws in all. Fewer than n (none) when no face faces up, or when keep refuses too many.
+std::vector<Eigen::Vector3d> sample_clicks(
+    const Mesh& mesh, int n, const Eigen::Vector3d& gravity_W, double max_slope, uint64_t seed,
+    const std::function<bool(const Eigen::Vector3d&)>& keep = nullptr);
 
 /// What a validation run does.
 struct ValidationOptions {

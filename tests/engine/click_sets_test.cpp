@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
+
+#include "engine/validation.h"
 
 namespace plinth {
 namespace {
@@ -55,6 +59,26 @@ TEST(ClickSets, AGridClicksEveryShelfLevelAndNothingUnderABoard) {
   const auto b = clicks_for(*shelf, set, Eigen::Vector3d(0, 0, -1), 1);
   EXPECT_EQ(a.size(), 20u);
   EXPECT_NE(a, b);
+}
+
+TEST(ClickSets, RandomClicksHaveRoomAboveThem) {
+  // a 1 m board on a 0.4 m block whose top touches the board's underside: the block's top faces
+  // up but is covered; every random click has the room a grid click needs, and there are as
+  // many as asked
+  ScenePart board{"gen:box:x=1,y=1,z=0.02"}, block{"gen:box:x=0.4,y=0.4,z=0.7"};
+  board.X_WP.translation() = Eigen::Vector3d(0, 0, 0.7);
+  const auto scene = prepare_placement_model(load_scene({board, block}, "board on a block"));
+  const ClickSet set = parse_click_set("random:400:5");
+  const auto clicks = clicks_for(*scene, set, {0, 0, -1}, 0);
+  ASSERT_EQ(clicks.size(), 400u);
+  for (const Eigen::Vector3d& p : clicks) {
+    EXPECT_NEAR(p.z(), 0.72, 1e-9) << p.transpose();
+  }
+  // the plain sampler (as plinth validate draws) lands on the covered top too
+  const auto plain = sample_clicks(scene->model().mesh, 400, {0, 0, -1}, set.max_slope, set.seed);
+  const auto covered = std::count_if(plain.begin(), plain.end(),
+                                     [](const Eigen::Vector3d& p) { return p.z() < 0.71; });
+  EXPECT_GT(covered, 20);
 }
 
 TEST(ClickSets, AGridRegionKeepsOnlyTheClicksInsideIt) {
