@@ -18,6 +18,10 @@ namespace plinth {
 
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
+// the distance queries' tolerance: 2% or 0.5 mm of error lets the traversal prune far pairs
+// (exact distances cost 20x more)
+constexpr double kDistanceRelErr = 0.02, kDistanceAbsErr = 5e-4;
+
 struct CollisionMesh::Impl {
   std::shared_ptr<Bvh> bvh;
   int64_t triangles = 0;
@@ -137,10 +141,9 @@ double mesh_distance(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, cons
   if (a.impl_->triangles == 0 || b.impl_->triangles == 0) {
     return std::numeric_limits<double>::infinity();
   }
-  // 2% or 0.5 mm of error lets the traversal prune far pairs (exact distances cost 20x more)
   fcl::DistanceRequestd request;
-  request.rel_err = 0.02;
-  request.abs_err = 5e-4;
+  request.rel_err = kDistanceRelErr;
+  request.abs_err = kDistanceAbsErr;
   fcl::DistanceResultd result;
   fcl::distance(a.impl_->bvh.get(), fcl::Transform3d(X_WA.matrix()), b.impl_->bvh.get(),
                 fcl::Transform3d(X_WB.matrix()), request, result);
@@ -154,7 +157,6 @@ double mesh_distance_via_hull(const CollisionMesh& a, const CollisionMesh& a_hul
     return std::numeric_limits<double>::infinity();
   }
   const fcl::Transform3d tf_a(X_WA.matrix()), tf_b(X_WB.matrix());
-  constexpr double kRelErr = 0.02, kAbsErr = 5e-4;  // as mesh_distance
 
   // the hull's distance to b (a tight tolerance: it may be the lower bound), and an upper
   // bound from it: its nearest triangle's corners (vertices of a) to b's nearest triangle
@@ -194,7 +196,8 @@ double mesh_distance_via_hull(const CollisionMesh& a, const CollisionMesh& a_hul
   // the surfaces apart (lower > 0), each piece is wholly inside or outside, so one vertex of
   // each piece near the hull tells
   const std::vector<Eigen::Vector4d>& planes = a_hull.impl_->planes;
-  if (lower > 0 && !planes.empty() && upper - lower <= std::min(kAbsErr, kRelErr * lower)) {
+  if (lower > 0 && !planes.empty() &&
+      upper - lower <= std::min(kDistanceAbsErr, kDistanceRelErr * lower)) {
     const CollisionMesh::Impl::Piece& ball = a_hull.impl_->pieces.front();
     const Eigen::Isometry3d X_AB = X_WA.inverse() * X_WB;
     bool inside = false;
@@ -217,8 +220,8 @@ double mesh_distance_via_hull(const CollisionMesh& a, const CollisionMesh& a_hul
 
   // the full query, pruning against the upper bound from the start (see mesh_distance)
   fcl::DistanceRequestd request;
-  request.rel_err = kRelErr;
-  request.abs_err = kAbsErr;
+  request.rel_err = kDistanceRelErr;
+  request.abs_err = kDistanceAbsErr;
   fcl::DistanceResultd result(upper);
   fcl::distance(a.impl_->bvh.get(), tf_a, b.impl_->bvh.get(), tf_b, request, result);
   return std::max(0.0, result.min_distance);
