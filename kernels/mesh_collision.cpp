@@ -101,10 +101,7 @@ CollisionMesh::CollisionMesh(const MatX3d& V, const MatX3i& F) {
 CollisionMesh::CollisionMesh(const MatX3d& V, const MatX3i& F, std::span<const int32_t> faces)
     : impl_(build(V, F, faces)) {}
 
-CollisionMesh::CollisionMesh(const MatX3d& V, const MatX3i& H, ConvexHull) {
-  std::vector<int32_t> all(size_t(H.rows()));
-  std::iota(all.begin(), all.end(), 0);
-  impl_ = build(V, H, all);
+CollisionMesh::CollisionMesh(const MatX3d& V, const MatX3i& H, ConvexHull) : CollisionMesh(V, H) {
   // the face planes; a sliver's normal is unreliable and leaving a plane out only lets more
   // points count as inside, the safe side
   for (Eigen::Index t = 0; t < H.rows(); ++t) {
@@ -136,18 +133,29 @@ bool meshes_collide(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, const
   return result.isCollision();
 }
 
+namespace {
+
+// the distance of two non-empty trees within the tolerance, the traversal pruning against
+// `upper` (an actual distance between the surfaces, or the largest double) from its start
+double tree_distance(const Bvh& a, const fcl::Transform3d& tf_a, const Bvh& b,
+                     const fcl::Transform3d& tf_b, double upper) {
+  fcl::DistanceRequestd request;
+  request.rel_err = kDistanceRelErr;
+  request.abs_err = kDistanceAbsErr;
+  fcl::DistanceResultd result(upper);
+  fcl::distance(&a, tf_a, &b, tf_b, request, result);
+  return std::max(0.0, result.min_distance);
+}
+
+}  // namespace
+
 double mesh_distance(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, const CollisionMesh& b,
                      const Eigen::Isometry3d& X_WB) {
   if (a.impl_->triangles == 0 || b.impl_->triangles == 0) {
     return std::numeric_limits<double>::infinity();
   }
-  fcl::DistanceRequestd request;
-  request.rel_err = kDistanceRelErr;
-  request.abs_err = kDistanceAbsErr;
-  fcl::DistanceResultd result;
-  fcl::distance(a.impl_->bvh.get(), fcl::Transform3d(X_WA.matrix()), b.impl_->bvh.get(),
-                fcl::Transform3d(X_WB.matrix()), request, result);
-  return std::max(0.0, result.min_distance);
+  return tree_distance(*a.impl_->bvh, fcl::Transform3d(X_WA.matrix()), *b.impl_->bvh,
+                       fcl::Transform3d(X_WB.matrix()), std::numeric_limits<double>::max());
 }
 
 double mesh_distance_via_hull(const CollisionMesh& a, const CollisionMesh& a_hull,
@@ -205,9 +213,9 @@ double mesh_distance_via_hull(const CollisionMesh& a, const CollisionMesh& a_hul
       if ((X_AB * piece.center - ball.center).norm() > piece.radius + ball.radius) {
         continue;
       }
-      const Eigen::Vector4d p_A = (X_AB * piece.vertex).homogeneous();
+      const Eigen::Vector3d p_A = X_AB * piece.vertex;
       inside = std::all_of(planes.begin(), planes.end(), [&](const Eigen::Vector4d& plane) {
-        return plane.head<3>().dot(p_A.head<3>()) <= plane.w();
+        return plane.head<3>().dot(p_A) <= plane.w();
       });
       if (inside) {
         break;
@@ -218,13 +226,8 @@ double mesh_distance_via_hull(const CollisionMesh& a, const CollisionMesh& a_hul
     }
   }
 
-  // the full query, pruning against the upper bound from the start (see mesh_distance)
-  fcl::DistanceRequestd request;
-  request.rel_err = kDistanceRelErr;
-  request.abs_err = kDistanceAbsErr;
-  fcl::DistanceResultd result(upper);
-  fcl::distance(a.impl_->bvh.get(), tf_a, b.impl_->bvh.get(), tf_b, request, result);
-  return std::max(0.0, result.min_distance);
+  // the full query, pruning against the upper bound from the start
+  return tree_distance(*a.impl_->bvh, tf_a, *b.impl_->bvh, tf_b, upper);
 }
 
 }  // namespace plinth
