@@ -2,6 +2,8 @@
 #include "kernels/convex_hull_2d.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 
 #include "kernels/cross_2d.h"
 
@@ -12,9 +14,65 @@ double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
   return cross_2d(a - o, b - o);
 }
 
+// removes from p the points strictly inside the polygon of its extreme points along x, y,
+// x + y and x - y (a convex polygon, counter-clockwise), by more than a rounding margin
+void drop_inner_points(std::vector<Eigen::Vector2d>& p) {
+  // the extremes: lowest x, lowest x - y... in counter-clockwise order round the polygon
+  const std::array<Eigen::Vector2d, 8> directions = {
+      Eigen::Vector2d(0, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 0),
+      Eigen::Vector2d(1, 1),  Eigen::Vector2d(0, 1),  Eigen::Vector2d(-1, 1),
+      Eigen::Vector2d(-1, 0), Eigen::Vector2d(-1, -1)};
+  std::array<size_t, 8> extreme{};
+  std::array<double, 8> best;
+  best.fill(-std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < p.size(); ++i) {
+    for (size_t d = 0; d < 8; ++d) {
+      const double s = directions[d].dot(p[i]);
+      if (s > best[d]) {
+        best[d] = s;
+        extreme[d] = i;
+      }
+    }
+  }
+  // the polygon's edges (repeated corners give none)
+  std::array<Eigen::Vector2d, 8> corner;
+  size_t n = 0;
+  for (size_t d = 0; d < 8; ++d) {
+    const Eigen::Vector2d& q = p[extreme[d]];
+    if (n == 0 || q != corner[n - 1]) {
+      corner[n++] = q;
+    }
+  }
+  while (n > 1 && corner[n - 1] == corner[0]) {
+    --n;
+  }
+  if (n < 3) {
+    return;
+  }
+  // (inside by more than a margin relative to the points' extent, so that rounding in the
+  // cross products keeps every point that may be a corner)
+  const double extent = std::max(best[2] + best[6], best[4] + best[0]);
+  const double margin = 1e-9 * extent * extent;
+  const auto inside = [&](const Eigen::Vector2d& q) {
+    for (size_t k = 0; k < n; ++k) {
+      if (cross_2d(corner[(k + 1) % n] - corner[k], q - corner[k]) <= margin) {
+        return false;
+      }
+    }
+    return true;
+  };
+  p.erase(std::remove_if(p.begin(), p.end(), inside), p.end());
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> p) {
+  // (many points, as in a slab's section of a whole mesh: first drop those well inside the
+  // polygon of the extremes along x, y and the diagonals, which cannot be corners; Akl and
+  // Toussaint's filter. Fewer points sort faster than they filter)
+  if (p.size() > 1024) {
+    drop_inner_points(p);
+  }
   // sort by x then y and drop duplicates
   std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y();

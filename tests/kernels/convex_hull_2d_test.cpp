@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace plinth {
@@ -37,6 +39,72 @@ TEST(ConvexHull2d, RandomPointsAreAllInsideAConvexCounterClockwiseHull) {
     // every point on the inner side of every edge
     for (const auto& p : pts) {
       ASSERT_GE(cross(a, b, p), -1e-12);
+    }
+  }
+}
+
+// the monotone chain without the inner-point filter (which runs on more than 1,024 points), for
+// reference
+std::vector<Eigen::Vector2d> plain_hull(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y();
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) {
+    return p;
+  }
+  std::vector<Eigen::Vector2d> h;
+  for (int pass = 0; pass < 2; ++pass) {
+    const size_t start = h.size();
+    for (size_t k = 0; k < p.size(); ++k) {
+      const Eigen::Vector2d& q = pass == 0 ? p[k] : p[p.size() - 1 - k];
+      while (h.size() >= start + 2 && cross(h[h.size() - 2], h.back(), q) <= 0) {
+        h.pop_back();
+      }
+      h.push_back(q);
+    }
+    h.pop_back();  // each chain's last point starts the other
+  }
+  return h;
+}
+
+TEST(ConvexHull2d, TheInnerPointFilterChangesNoHull) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<std::vector<Eigen::Vector2d>> sets;
+  // gaussian, a square with many points on its sides (ties for every extreme), a circle, a grid,
+  // a thin sliver far from the origin, and duplicates
+  for (const int n : {1025, 5000, 20000}) {
+    const size_t m = static_cast<size_t>(n);
+    std::vector<Eigen::Vector2d> gauss(m), square(m), circle(m), sliver(m);
+    for (int k = 0; k < n; ++k) {
+      gauss[size_t(k)] = {g(rng), g(rng)};
+      const double t = unit(rng);
+      square[size_t(k)] = k % 3 == 0   ? Eigen::Vector2d(unit(rng), unit(rng))
+                          : k % 3 == 1 ? Eigen::Vector2d(t, k % 2 ? 1.0 : -1.0)
+                                       : Eigen::Vector2d(k % 2 ? 1.0 : -1.0, t);
+      circle[size_t(k)] = {std::cos(7.0 * k), std::sin(7.0 * k)};
+      sliver[size_t(k)] = {1e3 + 1e-3 * unit(rng), 5.0 + 1e-9 * unit(rng)};
+    }
+    for (auto* set : {&gauss, &square, &circle, &sliver}) {
+      sets.push_back(*set);
+    }
+  }
+  std::vector<Eigen::Vector2d> grid, repeated;
+  for (int i = 0; i < 40; ++i) {
+    for (int j = 0; j < 40; ++j) {
+      grid.emplace_back(0.1 * i, 0.1 * j);
+      repeated.emplace_back(double(i % 3), double(j % 2));
+    }
+  }
+  sets.push_back(grid);
+  sets.push_back(repeated);
+  for (const auto& pts : sets) {
+    const std::vector<Eigen::Vector2d> filtered = convex_hull_2d(pts), plain = plain_hull(pts);
+    ASSERT_EQ(filtered.size(), plain.size()) << pts.size();
+    for (size_t k = 0; k < plain.size(); ++k) {
+      EXPECT_EQ(filtered[k], plain[k]) << pts.size() << " " << k;
     }
   }
 }
