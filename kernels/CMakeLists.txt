@@ -3,6 +3,7 @@
 add_library(plinth_kernels STATIC
   arm_chain.cpp
   arm_kinematics.cpp
+  band_mask.cpp
   cluster_bounds.cpp
   cluster_samples.cpp
   convex_decomposition.cpp

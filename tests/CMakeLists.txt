@@ -57,6 +57,7 @@ set(PLINTH_TEST_SOURCES
   kernels/support_raster_test.cpp
   kernels/upper_hull_facet_test.cpp
   kernels/slab_section_test.cpp
+  kernels/band_mask_test.cpp
   kernels/spatial_partition_test.cpp
   kernels/union_find_test.cpp
   kernels/polygon_margin_test.cpp
