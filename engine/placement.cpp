@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <ranges>
 #include <sstream>
 
 #include "engine/error.h"
@@ -82,9 +83,22 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
     face_normals_[size_t(f)] = (b - a).cross(c - a).normalized();
   }
 
+  // each cluster's farthest vertex beyond its plane
   const size_t nc = clusters_.clusters.size();
+  outward_extent_.assign(nc, 0.0);
+  for (const Cluster& k : clusters_.clusters) {
+    double& extent = outward_extent_[size_t(k.id)];
+    for (const int32_t f : k.faces) {
+      for (int j = 0; j < 3; ++j) {
+        extent = std::max(extent, (mesh.V.row(mesh.F(f, j)).transpose() - k.p_MC).dot(k.n_M));
+      }
+    }
+  }
+
   raster_once_ = std::make_unique<std::once_flag[]>(nc);
   rasters_.resize(nc);
+  mask_once_ = std::make_unique<std::once_flag[]>(nc);
+  masks_.resize(nc);
   sample_once_ = std::make_unique<std::once_flag[]>(nc);
   samples_.resize(nc);
   clearance_.resize(nc);
@@ -170,6 +184,10 @@ PlaneFrame PlacementModel::plane(int32_t c) const {
   return PlaneFrame{k.p_MC, k.u_M, k.w_M, k.n_M};
 }
 
+double PlacementModel::outward_extent(int32_t c) const {
+  return is_hull_facet(c) ? 0.0 : outward_extent_[size_t(c)];
+}
+
 const std::vector<SurfaceSample>& PlacementModel::samples(int32_t c) const {
   // about 96 grid points over the cluster's area, and up to 96 boundary vertices (of a hull
   // facet: over its hull triangles, which span the gaps between the object's touching parts)
@@ -227,6 +245,22 @@ const SupportRaster* PlacementModel::support_raster(int32_t c, double half_width
         model_.mesh.V, model_.mesh.F, plane(c), clusters_.clusters[size_t(c)].faces, half_width));
   });
   return rasters_[size_t(c)].get();
+}
+
+const BandMask* PlacementModel::band_mask(int32_t c, double lo, double hi) const {
+  // kept for one band
+  std::call_once(band_once_, [&] {
+    band_lo_ = lo;
+    band_hi_ = hi;
+  });
+  if (lo != band_lo_ || hi != band_hi_ || is_hull_facet(c)) {
+    return nullptr;
+  }
+  std::call_once(mask_once_[size_t(c)], [&] {
+    masks_[size_t(c)] = std::make_unique<BandMask>(
+        plinth::band_mask(model_.mesh.V, model_.mesh.F, plane(c), lo, hi));
+  });
+  return masks_[size_t(c)].get();
 }
 
 bool PlacementModel::inside_solid(const Eigen::Vector3d& p) const {
@@ -426,12 +460,16 @@ class CandidateRays {
 
   // rays for samples [begin, end): down onto the environment, and up onto the object for the
   // samples whose object surface is not known (a cluster's own samples are on it)
-  void cast(size_t begin, size_t end) {
+  void cast(size_t begin, size_t end) { cast_each(std::views::iota(begin, end)); }
+
+  // the same for the samples indexed by `ks`, in their order
+  template <class Indices>
+  void cast_each(const Indices& ks) {
     const Eigen::Vector3d& n_E = e_.n_M;
     const double h = h_;
     down_.clear();
     upward_.clear();
-    for (size_t k = begin; k < end; ++k) {
+    for (const size_t k : ks) {
       const Eigen::Vector2d& p = samples[k].p_E;
       const Eigen::Vector3d p_W = e_.p_MC + p.x() * e_.u_M + p.y() * e_.w_M;
       // (where the raster decides, the environment cluster's own face, without a ray)
@@ -460,7 +498,7 @@ class CandidateRays {
     const std::vector<int32_t>& env_face_cluster = env_.clusters().face_cluster;
     const std::vector<int32_t>& object_face_cluster = object_.clusters().face_cluster;
     size_t down = 0, u = 0;
-    for (size_t k = begin; k < end; ++k) {
+    for (const size_t k : ks) {
       RaySample& r = samples[k];
       const RayScene::BatchHit dh = r.cast_down ? down_hits_[down++] : RayScene::BatchHit{};
       if (dh.face >= 0) {
@@ -584,7 +622,7 @@ SupportVerdict judge_support(const std::vector<RaySample>& samples, double lift,
     depths.emplace_back(r.p_E.x(), r.p_E.y(), captured ? -r.z_object : r.z_env - r.z_object);
   }
   // (on a modelled support, the cluster must be what touches: other parts of the object held
-  // lower elsewhere keep it off)
+  // lower elsewhere keep it off; evaluate's `held_off` bound settles the clear cases sooner)
   if (!captured) {
     double deepest = -std::numeric_limits<double>::infinity();
     for (const Eigen::Vector3d& d : depths) {
@@ -754,7 +792,9 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const std::vector<SurfaceSample>& object_samples = object.samples(c.object_cluster);
   samples.reserve(object_samples.size() + 256);
   const PlaneFrame plane_O = object.plane(c.object_cluster);
+  double sample_offset = 0;  // the samples' farthest offset beyond the cluster's plane
   for (const SurfaceSample& s : object_samples) {
+    sample_offset = std::max(sample_offset, s.offset);
     const Eigen::Vector3d p_W =
         X_WO * (plane_O.origin + s.uw.x() * plane_O.u + s.uw.y() * plane_O.w);
     const Eigen::Vector3d d = p_W - e.p_MC;
@@ -890,6 +930,21 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     return out;
   }
 
+  // held off: on a modelled support, judge_support rejects a candidate whose touching samples
+  // (on both clusters) all overlap less than the lift by more than the support tolerance. A
+  // touching sample's environment height is at most the environment cluster's outward extent
+  // or the coplanar slab, its object depth at most the object cluster's (or its samples') or the
+  // slab: a lift beyond both and the tolerance (and the rays' single-precision rounding) settles
+  // that verdict without the rest of the rays
+  const double deepest_touch =
+      std::max(env.outward_extent(e.id), options.coplanar_slab) +
+      std::max({object.outward_extent(c.object_cluster), sample_offset, options.coplanar_slab});
+  const auto held_off = [&](double lift) {
+    constexpr double kRounding = 1e-5;  // metres
+    return options.held_off_bound && !env.model().from_cloud &&
+           lift > deepest_touch + options.support_tolerance + kRounding;
+  };
+
   // the touching lift: the largest overlap of object over environment wherever both rays met
   // a surface, on the samples so far and on a coarser grid over the whole object's footprint
   // within the environment cluster's rectangle (a curved handle dips lower beside its own
@@ -899,6 +954,10 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     if (r.hit_env && r.hit_object) {
       lift = std::max(lift, r.z_env - r.z_object);
     }
+  }
+  if (held_off(lift)) {
+    out.rejected_by = PlacementTest::kStability;
+    return out;
   }
   {
     const Eigen::AlignedBox3d& box_O = object.bounds();
@@ -929,10 +988,70 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
                          fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo));
         }
       }
-      rays.cast(first, samples.size());
-      for (size_t k = first; k < samples.size(); ++k) {
-        if (samples[k].hit_env && samples[k].hit_object) {
-          lift = std::max(lift, samples[k].z_env - samples[k].z_object);
+      // the nodes over the object's surface deeper than twice the coplanar slab beyond its
+      // cluster's plane (the band mask, in the object cluster's plane coordinates: an affine map
+      // of the environment cluster's): there a part of the object that holds it off shows
+      // (level 0 of the casting order below; the others get 1 for now)
+      std::vector<uint8_t> level_of(size_t(na) * size_t(nb), 1);
+      const BandMask* band =
+          options.held_off_bound
+              ? object.band_mask(c.object_cluster, 2 * options.coplanar_slab, options.ray_window)
+              : nullptr;
+      if (band != nullptr && band->marked_cells() > 0) {
+        const PlaneFrame plane_c = object.plane(c.object_cluster);
+        const Eigen::Isometry3d X_OW = X_WO.inverse();
+        const auto to_object = [&](const Eigen::Vector3d& d_W) {
+          const Eigen::Vector3d d_O = X_OW.linear() * d_W;
+          return Eigen::Vector2d(d_O.dot(plane_c.u), d_O.dot(plane_c.w));
+        };
+        const Eigen::Vector3d p_O0 = X_OW * e.p_MC - plane_c.origin;
+        const Eigen::Vector2d uw0(p_O0.dot(plane_c.u), p_O0.dot(plane_c.w));
+        const Eigen::Vector2d du = to_object(e.u_M), dw = to_object(e.w_M);
+        for (size_t k = first; k < samples.size(); ++k) {
+          const Eigen::Vector2d& p = samples[k].p_E;
+          level_of[k - first] = band->marked(uw0 + p.x() * du + p.y() * dw) ? 0 : 1;
+        }
+      }
+      // cast those first, then the rest coarse to fine (every 4th node each way, then every
+      // 2nd, then the others): once the lift shows the candidate held off, no more rays
+      // (without the bound, all at once in the nodes' order). The nodes by level, counted then
+      // placed
+      const int levels = options.held_off_bound ? 4 : 1;
+      std::array<size_t, 5> level_start{};
+      for (int i = 0; i < na; ++i) {
+        for (int j = 0; j < nb; ++j) {
+          const size_t node = size_t(i) * size_t(nb) + size_t(j);
+          const int level = levels == 1 || level_of[node] == 0 ? 0
+                            : i % 4 == 0 && j % 4 == 0         ? 1
+                            : i % 2 == 0 && j % 2 == 0         ? 2
+                                                               : 3;
+          level_of[node] = uint8_t(level);
+          ++level_start[size_t(level) + 1];
+        }
+      }
+      for (size_t l = 1; l < level_start.size(); ++l) {
+        level_start[l] += level_start[l - 1];
+      }
+      std::vector<size_t> order(level_of.size());
+      {
+        std::array<size_t, 4> next{level_start[0], level_start[1], level_start[2], level_start[3]};
+        for (size_t node = 0; node < level_of.size(); ++node) {
+          order[next[level_of[node]]++] = first + node;
+        }
+      }
+      for (int level = 0; level < levels; ++level) {
+        const size_t from = level_start[size_t(level)], to = level_start[size_t(level) + 1];
+        const std::span<const size_t> cast =
+            std::span<const size_t>(order).subspan(from, to - from);
+        rays.cast_each(cast);
+        for (const size_t k : cast) {
+          if (samples[k].hit_env && samples[k].hit_object) {
+            lift = std::max(lift, samples[k].z_env - samples[k].z_object);
+          }
+        }
+        if (held_off(lift)) {
+          out.rejected_by = PlacementTest::kStability;
+          return out;
         }
       }
     }

@@ -20,6 +20,7 @@
 #include "engine/clusters.h"
 #include "engine/model.h"
 #include "engine/reach.h"
+#include "kernels/band_mask.h"
 #include "kernels/cluster_samples.h"
 #include "kernels/mesh_collision.h"
 #include "kernels/ray_scene.h"
@@ -89,6 +90,12 @@ class PlacementModel {
   /// (null for others: cast the rays).
   const SupportRaster* support_raster(int32_t c, double half_width) const;
 
+  /// Where the model's surface lies between heights lo and hi beyond cluster c's plane (along
+  /// its outward normal), seen along that normal (kernels/band_mask): where a placement on c
+  /// may be held off its support by another part of the model. Made on first use for the first
+  /// band asked (null for others, and for hull facets, which the model never crosses).
+  const BandMask* band_mask(int32_t c, double lo, double hi) const;
+
   /// The mesh's bounding box in its own frame.
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
 
@@ -97,6 +104,11 @@ class PlacementModel {
 
   /// The plane frame of cluster c: origin at its CoG, n its outward normal.
   PlaneFrame plane(int32_t c) const;
+
+  /// How far the surface of contact candidate c reaches beyond its plane along its outward
+  /// normal, metres: the largest offset of its faces' vertices (0 or more; 0 for a hull facet,
+  /// which the model never crosses). Whatever a ray meets on c lies no farther out.
+  double outward_extent(int32_t c) const;
 
   /// Whether p lies inside the solid of the mesh's closed components: along two of three fixed
   /// directions, the first face of a closed component that the ray from p meets faces away from
@@ -124,6 +136,7 @@ class PlacementModel {
   mutable std::unique_ptr<std::once_flag[]> facet_sample_once_;
   mutable std::vector<std::vector<SurfaceSample>> facet_samples_;
   std::vector<Eigen::Vector3d> face_normals_;  // #F, made once: rays ask for them by the million
+  std::vector<double> outward_extent_;         // per cluster
   std::vector<uint8_t> face_closed_;           // #F: the face's component is closed
   std::vector<int32_t> face_component_;        // #F
   int32_t components_ = 0;
@@ -135,6 +148,10 @@ class PlacementModel {
   mutable std::unique_ptr<std::once_flag[]> raster_once_;
   mutable std::vector<std::unique_ptr<SupportRaster>> rasters_;
   mutable std::atomic<double> raster_half_width_{-1};  // of the rasters kept
+  mutable std::once_flag band_once_;
+  mutable double band_lo_ = 0, band_hi_ = 0;  // of the masks kept
+  mutable std::unique_ptr<std::once_flag[]> mask_once_;
+  mutable std::vector<std::unique_ptr<BandMask>> masks_;
   mutable std::mutex clearance_mutex_;
   mutable std::vector<std::array<std::unique_ptr<CollisionMesh>, 2>> clearance_;
 };
@@ -212,6 +229,11 @@ struct PlacementOptions {
   /// surface near the common plane by the margin a rest needs (PlacementModel::slab_hull): the
   /// same placements, found sooner. Off only to check that it changes no answer.
   bool stability_bound = true;
+  /// Stop a candidate's rays once its lift shows it held off its support by another part of the
+  /// object (more overlap than any touching sample can have), casting first where the
+  /// object's band mask puts such parts (PlacementModel::band_mask): the same placements and
+  /// rejection counts, sooner. Off only to check that it changes no answer.
+  bool held_off_bound = true;
   /// When > 0: the query stops once it has run this long, seconds, throwing QueryTimeout (a
   /// sweep records the job as timed out); checked between candidates. Not a search setting: a
   /// sweep's fingerprint leaves it out.

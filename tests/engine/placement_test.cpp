@@ -546,6 +546,64 @@ TEST(Placement, TheStabilityBoundChangesNoAnswer) {
   expect_bound_changes_no_answer(*mug, *shelf, {p_WShelf.x(), p_WShelf.y(), 0.0});
 }
 
+// every candidate tested with and without the held-off bound: the same placements and the same
+// rejection counts (the bound decides early what judge_support would); the rays it spared
+int64_t expect_held_off_changes_no_answer(const PlacementModel& object, const PlacementModel& env,
+                                          const Eigen::Vector3d& p_WClick) {
+  PlacementOptions with, without;
+  with.all = without.all = true;
+  with.clearance = without.clearance = false;
+  without.held_off_bound = false;
+  const PlacementResult a = place(object, env, p_WClick, with);
+  const PlacementResult b = place(object, env, p_WClick, without);
+  const std::string what = object.model().source + " on " + env.model().source;
+  EXPECT_EQ(a.rejected, b.rejected) << what;
+  EXPECT_EQ(a.candidates, b.candidates) << what;
+  EXPECT_EQ(a.evaluated, b.evaluated) << what;
+  EXPECT_EQ(a.placements.size(), b.placements.size()) << what;
+  for (size_t k = 0; k < std::min(a.placements.size(), b.placements.size()); ++k) {
+    EXPECT_EQ(a.placements[k].object_cluster, b.placements[k].object_cluster) << what;
+    EXPECT_EQ(a.placements[k].hull_facet, b.placements[k].hull_facet) << what;
+    EXPECT_TRUE(a.placements[k].X_WO.isApprox(b.placements[k].X_WO, 0.0)) << what;
+    EXPECT_EQ(a.placements[k].margin, b.placements[k].margin) << what;
+  }
+  EXPECT_LE(a.rays, b.rays) << what;
+  return b.rays - a.rays;
+}
+
+TEST(Placement, TheHeldOffBoundChangesNoAnswer) {
+  const auto table = prepare("gen:table");
+  const auto shelf = prepare("gen:shelf");
+  const auto l_shape = prepare("gen:l_shape");
+  const auto mug = prepare("gen:mug:handle_low=0.02,handle_high=0.09");
+  const auto figure = prepare("gen:four_legged");
+  // a 10 cm board on a block 11 mm tall: the block holds the board's CONVEX underside off a
+  // support by more than any touching sample could overlap, yet within the rays' window
+  ScenePart board{"gen:box:x=0.1,y=0.1,z=0.01"}, block{"gen:box:x=0.02,y=0.02,z=0.011"};
+  board.X_WP.translation() = Eigen::Vector3d(0, 0, 0.011);
+  const auto on_a_block = prepare_placement_model(load_scene({board, block}, "board on a block"));
+  // and one that does touch, overlapping by 7.5 mm: a plate on a 3 mm pad (its own cluster, but
+  // coplanar with the plate's underside) on a 4.5 mm strip across a board (coplanar with the
+  // board's top), the pad over the strip when the plate aims at the board's middle: the bound
+  // must allow for both slabs
+  ScenePart plate{"gen:box:x=0.1,y=0.1,z=0.01"}, pad{"gen:box:x=0.06,y=0.06,z=0.003"};
+  plate.X_WP.translation() = Eigen::Vector3d(0, 0, 0.003);
+  const auto on_a_pad = prepare_placement_model(load_scene({plate, pad}, "plate on a pad"));
+  ScenePart floor{"gen:box:x=1,y=1,z=0.02"}, strip{"gen:box:x=0.06,y=1,z=0.0045"};
+  strip.X_WP.translation() = Eigen::Vector3d(0, 0, 0.02);
+  const auto striped = prepare_placement_model(load_scene({floor, strip}, "board with a strip"));
+  const Eigen::Vector3d p_WShelf = shelf->bounds().center();
+  int64_t spared = 0;
+  spared += expect_held_off_changes_no_answer(*on_a_block, *table, {0.1, 0.05, 0.75});
+  spared += expect_held_off_changes_no_answer(*on_a_pad, *striped, {0.3, 0.3, 0.02});
+  spared += expect_held_off_changes_no_answer(*l_shape, *table, {0.0, 0.0, 0.75});
+  spared += expect_held_off_changes_no_answer(*figure, *table, {0.1, 0.05, 0.75});
+  spared += expect_held_off_changes_no_answer(*mug, *table, {0.2, 0.1, 0.75});
+  spared += expect_held_off_changes_no_answer(*figure, *shelf, {p_WShelf.x(), p_WShelf.y(), 0.0});
+  // (some candidate was held off: the bound was put to the test)
+  EXPECT_GT(spared, 0);
+}
+
 // queries at many clicks of a shelf level sharing a memo: each the answer of the query alone,
 // the later ones casting fewer rays
 TEST(Placement, AMemoAcrossClicksChangesNoAnswer) {
@@ -600,6 +658,24 @@ TEST(PlacementRealData, TheStabilityBoundChangesNoAnswerOnWebModels) {
     expect_bound_changes_no_answer(*object, *table, {0.0, 0.0, 0.75});
     expect_bound_changes_no_answer(*object, *shelf, {5.170545, 2.766317, 0.379496});
   }
+}
+
+TEST(PlacementRealData, TheHeldOffBoundChangesNoAnswerOnWebModels) {
+  const auto root = shared_datasets();
+  if (!root) {
+    GTEST_SKIP() << "shared datasets not found";
+  }
+  LoadOptions small;
+  small.longest_side = 0.2;
+  const auto shelf = prepare((*root / "scenes/morse/furnitures/Shelf_1.off").string());
+  const auto table = prepare("gen:table");
+  int64_t spared = 0;
+  for (const char* name : {"psb/race_car7.off", "psb/head0.off", "psb/desk_chair4.off"}) {
+    const auto object = load_placement_model((*root / name).string(), small);
+    spared += expect_held_off_changes_no_answer(*object, *table, {0.0, 0.0, 0.75});
+    spared += expect_held_off_changes_no_answer(*object, *shelf, {5.170545, 2.766317, 0.379496});
+  }
+  EXPECT_GT(spared, 0);
 }
 
 TEST(PlacementRealData, TheYcbMugHangsByItsHandleOnAThinBar) {
