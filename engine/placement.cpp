@@ -209,34 +209,38 @@ const std::vector<SurfaceSample>& PlacementModel::samples(int32_t c) const {
   return facet_samples_[f];
 }
 
-std::vector<Eigen::Vector2d> PlacementModel::slab_hull(int32_t c, double half_width) const {
-  // kept for one half-width
-  {
-    const std::lock_guard<std::mutex> lock(slab_mutex_);
-    if (slab_half_width_ < 0) {
-      slab_half_width_ = half_width;
-    }
-    if (half_width == slab_half_width_) {
-      const auto it = slab_hulls_.find(c);
-      if (it != slab_hulls_.end()) {
-        return it->second;
-      }
-    }
-  }
-  // the hull of the surface's section by the slab, made outside the lock
-  std::vector<Eigen::Vector2d> hull =
-      convex_hull_2d(slab_section_points(model_.mesh.V, model_.mesh.F, plane(c), half_width));
-  const std::lock_guard<std::mutex> lock(slab_mutex_);
+const std::vector<Eigen::Vector2d>& PlacementModel::slab_hull(int32_t c, double half_width) const {
+  // a slot per contact candidate (the hull facets counted) for the first half-width asked
+  std::call_once(slab_once_, [&] {
+    slab_half_width_ = half_width;
+    const size_t n = clusters_.clusters.size() + hull_facets().size();
+    slab_hull_once_ = std::make_unique<std::once_flag[]>(n);
+    slab_hulls_.resize(n);
+  });
+  // the hull of the surface's section by the slab
+  const auto make = [&] {
+    return convex_hull_2d(slab_section_points(model_.mesh.V, model_.mesh.F, plane(c), half_width));
+  };
   if (half_width == slab_half_width_) {
-    slab_hulls_.emplace(c, hull);
+    std::call_once(slab_hull_once_[size_t(c)], [&] { slab_hulls_[size_t(c)] = make(); });
+    return slab_hulls_[size_t(c)];
   }
-  return hull;
+  // (other half-widths: kept too, under a lock)
+  const std::lock_guard<std::mutex> lock(slab_mutex_);
+  const auto [it, made] = other_slab_hulls_.try_emplace({c, half_width});
+  if (made) {
+    it->second = make();
+  }
+  return it->second;
 }
 
 const SupportRaster* PlacementModel::support_raster(int32_t c, double half_width) const {
   // kept for one half-width
-  double kept = -1;
-  raster_half_width_.compare_exchange_strong(kept, half_width);
+  // (read first: a compare-and-swap on every call would make the threads fight over the line)
+  if (raster_half_width_.load() < 0) {
+    double kept = -1;
+    raster_half_width_.compare_exchange_strong(kept, half_width);
+  }
   if (raster_half_width_.load() != half_width) {
     return nullptr;
   }
@@ -1039,19 +1043,22 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
           order[next[level_of[node]]++] = first + node;
         }
       }
+      // (each level 32 rays at a time: two packets)
       for (int level = 0; level < levels; ++level) {
-        const size_t from = level_start[size_t(level)], to = level_start[size_t(level) + 1];
-        const std::span<const size_t> cast =
-            std::span<const size_t>(order).subspan(from, to - from);
-        rays.cast_each(cast);
-        for (const size_t k : cast) {
-          if (samples[k].hit_env && samples[k].hit_object) {
-            lift = std::max(lift, samples[k].z_env - samples[k].z_object);
+        for (size_t from = level_start[size_t(level)], to = level_start[size_t(level) + 1];
+             from < to; from += 32) {
+          const std::span<const size_t> cast =
+              std::span<const size_t>(order).subspan(from, std::min<size_t>(32, to - from));
+          rays.cast_each(cast);
+          for (const size_t k : cast) {
+            if (samples[k].hit_env && samples[k].hit_object) {
+              lift = std::max(lift, samples[k].z_env - samples[k].z_object);
+            }
           }
-        }
-        if (held_off(lift)) {
-          out.rejected_by = PlacementTest::kStability;
-          return out;
+          if (held_off(lift)) {
+            out.rejected_by = PlacementTest::kStability;
+            return out;
+          }
         }
       }
     }
@@ -1121,6 +1128,45 @@ std::string format_number(double x) {
 
 }  // namespace
 
+namespace {
+
+// the object's contact candidates: the clusters under the given contact points, else every
+// contact cluster and every hull facet of at least min_facet_ratio of the largest cluster's area
+std::vector<int32_t> contact_candidates(const PlacementModel& object,
+                                        const PlacementOptions& options) {
+  std::vector<int32_t> contacts;
+  // under the given points
+  if (!options.contact_points_O.empty()) {
+    for (const Eigen::Vector3d& p_O : options.contact_points_O) {
+      const RayScene::Closest hit = object.rays().closest_point(p_O, options.contact_tolerance);
+      if (hit.face < 0) {
+        throw InputError(object.model().source, "the contact point " + format_point(p_O) +
+                                                    " is farther than " +
+                                                    format_number(options.contact_tolerance) +
+                                                    " m from the object's surface");
+      }
+      contacts.push_back(object.clusters().face_cluster[size_t(hit.face)]);
+    }
+    std::sort(contacts.begin(), contacts.end());
+    contacts.erase(std::unique(contacts.begin(), contacts.end()), contacts.end());
+    return contacts;
+  }
+  // or all large enough ones
+  for (const Cluster& k : object.clusters().clusters) {
+    if (k.contact) {
+      contacts.push_back(k.id);
+    }
+  }
+  for (const Cluster& k : object.hull_facets()) {
+    if (k.area >= options.min_facet_ratio * object.largest_cluster_area()) {
+      contacts.push_back(k.id);
+    }
+  }
+  return contacts;
+}
+
+}  // namespace
+
 PlacementResult place(const PlacementModel& object, const PlacementModel& env,
                       const Eigen::Vector3d& p_WClick, const PlacementOptions& options,
                       PlacementMemo* memo) {
@@ -1139,7 +1185,6 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
           ? *options.reach->X_OT
           : (options.reach ? top_grasp(object.model()) : Eigen::Isometry3d::Identity());
   const std::vector<Cluster>& env_clusters = env.clusters().clusters;
-  const std::vector<Cluster>& object_clusters = object.clusters().clusters;
 
   // the environment's surface at the click, and its cluster
   if (!p_WClick.allFinite()) {
@@ -1174,34 +1219,8 @@ PlacementResult place(const PlacementModel& object, const PlacementModel& env,
     }
   }
 
-  // the object's contact clusters: under the given points, or all large enough ones
-  if (!options.contact_points_O.empty()) {
-    for (const Eigen::Vector3d& p_O : options.contact_points_O) {
-      const RayScene::Closest hit = object.rays().closest_point(p_O, options.contact_tolerance);
-      if (hit.face < 0) {
-        throw InputError(object.model().source, "the contact point " + format_point(p_O) +
-                                                    " is farther than " +
-                                                    format_number(options.contact_tolerance) +
-                                                    " m from the object's surface");
-      }
-      result.object_clusters.push_back(object.clusters().face_cluster[size_t(hit.face)]);
-    }
-    std::sort(result.object_clusters.begin(), result.object_clusters.end());
-    result.object_clusters.erase(
-        std::unique(result.object_clusters.begin(), result.object_clusters.end()),
-        result.object_clusters.end());
-  } else {
-    for (const Cluster& k : object_clusters) {
-      if (k.contact) {
-        result.object_clusters.push_back(k.id);
-      }
-    }
-    for (const Cluster& k : object.hull_facets()) {
-      if (k.area >= options.min_facet_ratio * object.largest_cluster_area()) {
-        result.object_clusters.push_back(k.id);
-      }
-    }
-  }
+  // the object's contact clusters
+  result.object_clusters = contact_candidates(object, options);
 
   // the object's clusters larger first, ties by id: the candidates of one environment cluster
   // and target then come in rank order already

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -82,8 +83,8 @@ class PlacementModel {
   /// The convex hull (counter-clockwise, in contact candidate c's plane coordinates u, w) of
   /// the model's surface within `half_width` of c's plane: wherever a placement on c touches its
   /// support lies in it, so a gravity line outside it by the margin a rest needs cannot stand.
-  /// Made on first use for the first half-width asked; others are computed at each call.
-  std::vector<Eigen::Vector2d> slab_hull(int32_t c, double half_width) const;
+  /// Made on first use and kept (lock-free for the first half-width asked).
+  const std::vector<Eigen::Vector2d>& slab_hull(int32_t c, double half_width) const;
 
   /// The raster of cluster c on its plane (kernels/support_raster): where a ray down onto it
   /// from half_width above needs no ray. Made on first use for the first half-width asked
@@ -142,9 +143,12 @@ class PlacementModel {
   int32_t components_ = 0;
   mutable std::unique_ptr<std::once_flag[]> sample_once_;
   mutable std::vector<std::vector<SurfaceSample>> samples_;
-  mutable std::mutex slab_mutex_;
-  mutable double slab_half_width_ = -1;  // of the hulls kept
-  mutable std::unordered_map<int32_t, std::vector<Eigen::Vector2d>> slab_hulls_;
+  mutable std::once_flag slab_once_;
+  mutable double slab_half_width_ = -1;  // of slab_hulls_
+  mutable std::unique_ptr<std::once_flag[]> slab_hull_once_;
+  mutable std::vector<std::vector<Eigen::Vector2d>> slab_hulls_;  // per contact candidate
+  mutable std::mutex slab_mutex_;                                 // guards other_slab_hulls_
+  mutable std::map<std::pair<int32_t, double>, std::vector<Eigen::Vector2d>> other_slab_hulls_;
   mutable std::unique_ptr<std::once_flag[]> raster_once_;
   mutable std::vector<std::unique_ptr<SupportRaster>> rasters_;
   mutable std::atomic<double> raster_half_width_{-1};  // of the rasters kept
