@@ -891,12 +891,12 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       if (!env_side) {
         rays.cast(n_object, samples.size());
       } else {
-        // farthest across first (the columns' order), where a too-wide environment shows; 64
+        // farthest across first (the columns' order), where a too-wide environment shows; 32
         // at a time, ending once more have missed than the tolerance allows of all of them
         const double allowed = options.inclusion_tolerance * double(samples.size() - n_object);
         int64_t misses = 0;
-        for (size_t begin = n_object; begin < samples.size(); begin += 64) {
-          const size_t end = std::min(samples.size(), begin + 64);
+        for (size_t begin = n_object; begin < samples.size(); begin += 32) {
+          const size_t end = std::min(samples.size(), begin + 32);
           rays.cast(begin, end);
           for (size_t k = begin; k < end; ++k) {
             const double a = (samples[k].p_E - rect.center).dot(A);
