@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 
+#include "kernels/slab_section.h"
+
 namespace plinth {
 
 bool BandMask::marked(const Eigen::Vector2d& uw) const {
@@ -23,15 +25,8 @@ BandMask band_mask(const MatX3d& V, const MatX3i& F, const PlaneFrame& plane, do
     return mask;
   }
   // each vertex's height over the plane
-  const Eigen::Index n = V.rows();
-  std::vector<double> z(static_cast<size_t>(n));
-  for (Eigen::Index v = 0; v < n; ++v) {
-    z[size_t(v)] = (V.row(v).transpose() - plane.origin).dot(plane.n);
-  }
-  const auto uw = [&](size_t v) {
-    const Eigen::Vector3d d = V.row(Eigen::Index(v)).transpose() - plane.origin;
-    return Eigen::Vector2d(d.dot(plane.u), d.dot(plane.w));
-  };
+  const std::vector<double> z = plane_heights(V, plane);
+  const auto uw = [&](size_t v) { return plane_coordinates(V, Eigen::Index(v), plane); };
 
   // each triangle reaching the band: the box of its part there (its vertices in the band, its
   // edges' crossings of the two levels)

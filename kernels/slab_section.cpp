@@ -7,18 +7,20 @@
 
 namespace plinth {
 
+std::vector<double> plane_heights(const MatX3d& V, const PlaneFrame& plane) {
+  std::vector<double> z(static_cast<size_t>(V.rows()));
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    z[size_t(v)] = (V.row(v).transpose() - plane.origin).dot(plane.n);
+  }
+  return z;
+}
+
 std::vector<Eigen::Vector2d> slab_section_points(const MatX3d& V, const MatX3i& F,
                                                  const PlaneFrame& plane, double half_width) {
   // each vertex's height over the plane; in-plane coordinates only where needed
   const Eigen::Index n = V.rows();
-  std::vector<double> z(static_cast<size_t>(n));
-  for (Eigen::Index v = 0; v < n; ++v) {
-    z[size_t(v)] = (V.row(v).transpose() - plane.origin).dot(plane.n);
-  }
-  const auto uw = [&](size_t v) {
-    const Eigen::Vector3d d = V.row(Eigen::Index(v)).transpose() - plane.origin;
-    return Eigen::Vector2d(d.dot(plane.u), d.dot(plane.w));
-  };
+  const std::vector<double> z = plane_heights(V, plane);
+  const auto uw = [&](size_t v) { return plane_coordinates(V, Eigen::Index(v), plane); };
   // the triangles that reach the slab: their vertices in it (each once), and where their edges
   // cross its two faces (an edge shared by two triangles adds its points twice: harmless for a
   // hull)

@@ -11,6 +11,15 @@
 
 namespace plinth {
 
+/// The heights over `plane` (along n) of the #V by 3 positions V.
+std::vector<double> plane_heights(const MatX3d& V, const PlaneFrame& plane);
+
+/// Row v of V in `plane`'s coordinates (along u and w about its origin).
+inline Eigen::Vector2d plane_coordinates(const MatX3d& V, Eigen::Index v, const PlaneFrame& plane) {
+  const Eigen::Vector3d d = V.row(v).transpose() - plane.origin;
+  return Eigen::Vector2d(d.dot(plane.u), d.dot(plane.w));
+}
+
 /// The corners, in `plane`'s coordinates (along u and w about its origin), of the pieces of the
 /// #V by 3 positions V and #F by 3 triangles F that lie within `half_width` of the plane (along
 /// n): the vertices inside the slab and the points where edges cross its two faces. Their

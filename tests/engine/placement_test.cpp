@@ -503,32 +503,41 @@ TEST(Placement, AllCandidatesGiveTheSameAnswerOnOneOrTwoThreads) {
   }
 }
 
-// every candidate tested with and without the stability bound: the same placements, and the
-// bound spares rays
-void expect_bound_changes_no_answer(const PlacementModel& object, const PlacementModel& env,
-                                    const Eigen::Vector3d& p_WClick) {
+// every candidate tested (no clearance) with and without one of the search's shortcuts (a
+// switch of PlacementOptions): both answers, the same placements in both
+std::pair<PlacementResult, PlacementResult> with_and_without(const PlacementModel& object,
+                                                             const PlacementModel& env,
+                                                             const Eigen::Vector3d& p_WClick,
+                                                             bool PlacementOptions::*shortcut) {
   PlacementOptions with, without;
   with.all = without.all = true;
   with.clearance = without.clearance = false;
-  without.stability_bound = false;
-  const PlacementResult a = place(object, env, p_WClick, with);
-  const PlacementResult b = place(object, env, p_WClick, without);
+  without.*shortcut = false;
+  PlacementResult a = place(object, env, p_WClick, with);
+  PlacementResult b = place(object, env, p_WClick, without);
   const std::string what = object.model().source + " on " + env.model().source;
-  ASSERT_EQ(a.placements.size(), b.placements.size()) << what;
-  for (size_t k = 0; k < a.placements.size(); ++k) {
+  EXPECT_EQ(a.candidates, b.candidates) << what;
+  EXPECT_EQ(a.placements.size(), b.placements.size()) << what;
+  for (size_t k = 0; k < std::min(a.placements.size(), b.placements.size()); ++k) {
     EXPECT_EQ(a.placements[k].object_cluster, b.placements[k].object_cluster) << what;
     EXPECT_EQ(a.placements[k].hull_facet, b.placements[k].hull_facet) << what;
     EXPECT_TRUE(a.placements[k].X_WO.isApprox(b.placements[k].X_WO, 0.0)) << what;
     EXPECT_EQ(a.placements[k].margin, b.placements[k].margin) << what;
   }
-  EXPECT_EQ(a.candidates, b.candidates);
-  // (what the bound rejects, a later test would have: by stability, or earlier by inclusion)
+  EXPECT_LE(a.rays, b.rays) << what;
+  return {std::move(a), std::move(b)};
+}
+
+// ... the stability bound: what it rejects, a later test would have (by stability, or earlier
+// by inclusion)
+void expect_bound_changes_no_answer(const PlacementModel& object, const PlacementModel& env,
+                                    const Eigen::Vector3d& p_WClick) {
+  const auto [a, b] = with_and_without(object, env, p_WClick, &PlacementOptions::stability_bound);
   const size_t stability = size_t(PlacementTest::kStability),
                inclusion = size_t(PlacementTest::kInclusion);
   EXPECT_EQ(a.rejected[stability] + a.rejected[inclusion],
             b.rejected[stability] + b.rejected[inclusion])
-      << what;
-  EXPECT_LE(a.rays, b.rays) << what;
+      << object.model().source << " on " << env.model().source;
 }
 
 TEST(Placement, TheStabilityBoundChangesNoAnswer) {
@@ -546,28 +555,13 @@ TEST(Placement, TheStabilityBoundChangesNoAnswer) {
   expect_bound_changes_no_answer(*mug, *shelf, {p_WShelf.x(), p_WShelf.y(), 0.0});
 }
 
-// every candidate tested with and without the held-off bound: the same placements and the same
-// rejection counts (the bound decides early what judge_support would); the rays it spared
+// ... the held-off bound: the same rejection counts too (it decides early what judge_support
+// would); the rays it spared
 int64_t expect_held_off_changes_no_answer(const PlacementModel& object, const PlacementModel& env,
                                           const Eigen::Vector3d& p_WClick) {
-  PlacementOptions with, without;
-  with.all = without.all = true;
-  with.clearance = without.clearance = false;
-  without.held_off_bound = false;
-  const PlacementResult a = place(object, env, p_WClick, with);
-  const PlacementResult b = place(object, env, p_WClick, without);
-  const std::string what = object.model().source + " on " + env.model().source;
-  EXPECT_EQ(a.rejected, b.rejected) << what;
-  EXPECT_EQ(a.candidates, b.candidates) << what;
-  EXPECT_EQ(a.evaluated, b.evaluated) << what;
-  EXPECT_EQ(a.placements.size(), b.placements.size()) << what;
-  for (size_t k = 0; k < std::min(a.placements.size(), b.placements.size()); ++k) {
-    EXPECT_EQ(a.placements[k].object_cluster, b.placements[k].object_cluster) << what;
-    EXPECT_EQ(a.placements[k].hull_facet, b.placements[k].hull_facet) << what;
-    EXPECT_TRUE(a.placements[k].X_WO.isApprox(b.placements[k].X_WO, 0.0)) << what;
-    EXPECT_EQ(a.placements[k].margin, b.placements[k].margin) << what;
-  }
-  EXPECT_LE(a.rays, b.rays) << what;
+  const auto [a, b] = with_and_without(object, env, p_WClick, &PlacementOptions::held_off_bound);
+  EXPECT_EQ(a.rejected, b.rejected) << object.model().source << " on " << env.model().source;
+  EXPECT_EQ(a.evaluated, b.evaluated);
   return b.rays - a.rays;
 }
 
