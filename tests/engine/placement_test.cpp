@@ -636,38 +636,32 @@ TEST(Placement, AMemoAcrossClicksChangesNoAnswer) {
 
 // ---- real data (skipped where ../shared/datasets is absent) ----
 
-TEST(PlacementRealData, TheStabilityBoundChangesNoAnswerOnWebModels) {
+TEST(PlacementRealData, TheStabilityAndHeldOffBoundsChangeNoAnswerOnWebModels) {
   const auto root = shared_datasets();
   if (!root) {
     GTEST_SKIP() << "shared datasets not found";
   }
   LoadOptions small;
   small.longest_side = 0.2;
+  const auto load = [&](const char* name) {
+    return load_placement_model((*root / name).string(),
+                                std::string(name).rfind("psb", 0) == 0 ? small : LoadOptions{});
+  };
   const auto shelf = prepare((*root / "scenes/morse/furnitures/Shelf_1.off").string());
   const auto table = prepare("gen:table");
+  const Eigen::Vector3d p_WTable(0.0, 0.0, 0.75), p_WShelf(5.170545, 2.766317, 0.379496);
   for (const char* name : {"psb/sword2.off", "psb/vase3.off", "psb/head1.off",
                            "psb/desk_chair4.off", "ycb/025_mug.ply"}) {
-    const auto object = load_placement_model(
-        (*root / name).string(), std::string(name).rfind("psb", 0) == 0 ? small : LoadOptions{});
-    expect_bound_changes_no_answer(*object, *table, {0.0, 0.0, 0.75});
-    expect_bound_changes_no_answer(*object, *shelf, {5.170545, 2.766317, 0.379496});
+    const auto object = load(name);
+    expect_bound_changes_no_answer(*object, *table, p_WTable);
+    expect_bound_changes_no_answer(*object, *shelf, p_WShelf);
   }
-}
-
-TEST(PlacementRealData, TheHeldOffBoundChangesNoAnswerOnWebModels) {
-  const auto root = shared_datasets();
-  if (!root) {
-    GTEST_SKIP() << "shared datasets not found";
-  }
-  LoadOptions small;
-  small.longest_side = 0.2;
-  const auto shelf = prepare((*root / "scenes/morse/furnitures/Shelf_1.off").string());
-  const auto table = prepare("gen:table");
+  // (objects with parts that hold them off their clusters: the bound is put to the test)
   int64_t spared = 0;
   for (const char* name : {"psb/race_car7.off", "psb/head0.off", "psb/desk_chair4.off"}) {
-    const auto object = load_placement_model((*root / name).string(), small);
-    spared += expect_held_off_changes_no_answer(*object, *table, {0.0, 0.0, 0.75});
-    spared += expect_held_off_changes_no_answer(*object, *shelf, {5.170545, 2.766317, 0.379496});
+    const auto object = load(name);
+    spared += expect_held_off_changes_no_answer(*object, *table, p_WTable);
+    spared += expect_held_off_changes_no_answer(*object, *shelf, p_WShelf);
   }
   EXPECT_GT(spared, 0);
 }
