@@ -218,8 +218,12 @@ const std::vector<Eigen::Vector2d>& PlacementModel::slab_hull(int32_t c, double 
     slab_hulls_.resize(n);
   });
   // the hull of the surface's section by the slab
+  // (a section of the whole mesh: most of its points lie inside, and are dropped before the sort)
   const auto make = [&] {
-    return convex_hull_2d(slab_section_points(model_.mesh.V, model_.mesh.F, plane(c), half_width));
+    std::vector<Eigen::Vector2d> points =
+        slab_section_points(model_.mesh.V, model_.mesh.F, plane(c), half_width);
+    drop_inner_points(points);
+    return convex_hull_2d(std::move(points));
   };
   if (half_width == slab_half_width_) {
     std::call_once(slab_hull_once_[size_t(c)], [&] { slab_hulls_[size_t(c)] = make(); });
@@ -641,6 +645,8 @@ SupportVerdict judge_support(const std::vector<RaySample>& samples, double lift,
   for (const int32_t i : settled.points) {
     support.push_back(depths[size_t(i)].head<2>());
   }
+  // (ray samples over an area: most lie inside, and are dropped before the sort)
+  drop_inner_points(support);
   const std::vector<Eigen::Vector2d> hull = convex_hull_2d(std::move(support));
 
   // stability: the gravity line inside the support hull (Algorithm 1), the object settling by
@@ -1046,9 +1052,9 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       // (each level 32 rays at a time: two packets)
       for (int level = 0; level < levels; ++level) {
         for (size_t from = level_start[size_t(level)], to = level_start[size_t(level) + 1];
-             from < to; from += 32) {
+             from < to; from = to) {
           const std::span<const size_t> cast =
-              std::span<const size_t>(order).subspan(from, std::min<size_t>(32, to - from));
+              std::span<const size_t>(order).subspan(from, to - from);
           rays.cast_each(cast);
           for (const size_t k : cast) {
             if (samples[k].hit_env && samples[k].hit_object) {

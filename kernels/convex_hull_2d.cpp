@@ -14,9 +14,12 @@ double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
   return cross_2d(a - o, b - o);
 }
 
-// removes from p the points strictly inside the polygon of its extreme points along x, y,
-// x + y and x - y (a convex polygon, counter-clockwise), by more than a rounding margin
+}  // namespace
+
 void drop_inner_points(std::vector<Eigen::Vector2d>& p) {
+  if (p.size() < 9) {
+    return;  // (too few to gain)
+  }
   // the extremes: lowest x, lowest x - y... in counter-clockwise order round the polygon
   const std::array<Eigen::Vector2d, 8> directions = {
       Eigen::Vector2d(0, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 0),
@@ -64,15 +67,7 @@ void drop_inner_points(std::vector<Eigen::Vector2d>& p) {
   p.erase(std::remove_if(p.begin(), p.end(), inside), p.end());
 }
 
-}  // namespace
-
 std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> p) {
-  // (many points, as in a slab's section of a whole mesh: first drop those well inside the
-  // polygon of the extremes along x, y and the diagonals, which cannot be corners; Akl and
-  // Toussaint's filter. Fewer points sort faster than they filter)
-  if (p.size() > 1024) {
-    drop_inner_points(p);
-  }
   // sort by x then y and drop duplicates
   std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y();

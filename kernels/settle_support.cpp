@@ -74,6 +74,7 @@ SettledSupport settle_support(std::span<const Eigen::Vector3d> points, const Eig
         support.push_back(points[k].head<2>());
       }
     }
+    drop_inner_points(support);  // (samples over an area: most lie inside)
     const std::vector<Eigen::Vector2d> hull = convex_hull_2d(std::move(support));
     bool grew = false;
     for (size_t k = 0; k < points.size(); ++k) {

@@ -43,39 +43,14 @@ TEST(ConvexHull2d, RandomPointsAreAllInsideAConvexCounterClockwiseHull) {
   }
 }
 
-// the monotone chain without the inner-point filter (which runs on more than 1,024 points), for
-// reference
-std::vector<Eigen::Vector2d> plain_hull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y();
-  });
-  p.erase(std::unique(p.begin(), p.end()), p.end());
-  if (p.size() < 3) {
-    return p;
-  }
-  std::vector<Eigen::Vector2d> h;
-  for (int pass = 0; pass < 2; ++pass) {
-    const size_t start = h.size();
-    for (size_t k = 0; k < p.size(); ++k) {
-      const Eigen::Vector2d& q = pass == 0 ? p[k] : p[p.size() - 1 - k];
-      while (h.size() >= start + 2 && cross(h[h.size() - 2], h.back(), q) <= 0) {
-        h.pop_back();
-      }
-      h.push_back(q);
-    }
-    h.pop_back();  // each chain's last point starts the other
-  }
-  return h;
-}
-
-TEST(ConvexHull2d, TheInnerPointFilterChangesNoHull) {
+TEST(ConvexHull2d, TheInnerPointFilterDropsMostOfACloudAndChangesNoHull) {
   std::mt19937 rng(11);
   std::normal_distribution<double> g(0, 1);
   std::uniform_real_distribution<double> unit(-1, 1);
   std::vector<std::vector<Eigen::Vector2d>> sets;
   // gaussian, a square with many points on its sides (ties for every extreme), a circle, a grid,
   // a thin sliver far from the origin, and duplicates
-  for (const int n : {1025, 5000, 20000}) {
+  for (const int n : {9, 65, 300, 5000}) {
     const size_t m = static_cast<size_t>(n);
     std::vector<Eigen::Vector2d> gauss(m), square(m), circle(m), sliver(m);
     for (int k = 0; k < n; ++k) {
@@ -101,12 +76,20 @@ TEST(ConvexHull2d, TheInnerPointFilterChangesNoHull) {
   sets.push_back(grid);
   sets.push_back(repeated);
   for (const auto& pts : sets) {
-    const std::vector<Eigen::Vector2d> filtered = convex_hull_2d(pts), plain = plain_hull(pts);
+    std::vector<Eigen::Vector2d> kept = pts;
+    drop_inner_points(kept);
+    EXPECT_LE(kept.size(), pts.size());
+    const std::vector<Eigen::Vector2d> filtered = convex_hull_2d(kept), plain = convex_hull_2d(pts);
     ASSERT_EQ(filtered.size(), plain.size()) << pts.size();
     for (size_t k = 0; k < plain.size(); ++k) {
       EXPECT_EQ(filtered[k], plain[k]) << pts.size() << " " << k;
     }
   }
+  // (and it does drop: most of the 5,000-point gaussian cloud lies inside its octagon)
+  std::vector<Eigen::Vector2d> cloud = sets[12];
+  ASSERT_EQ(cloud.size(), 5000u);
+  drop_inner_points(cloud);
+  EXPECT_LT(cloud.size(), 1000u);
 }
 
 TEST(ConvexHull2d, DegenerateInputs) {
