@@ -8,7 +8,6 @@
 #include <functional>
 #include <limits>
 #include <numbers>
-#include <ranges>
 #include <sstream>
 
 #include "engine/error.h"
@@ -431,6 +430,23 @@ std::vector<Eigen::Vector2d> slab_region(const PlacementModel& object, int32_t c
   return region;
 }
 
+// the indices [first, last) for a range-for (std::views::iota trips clang 14 over libstdc++ 12's
+// ranges, and the sanitizer build is clang's)
+struct IndexRun {
+  struct Iterator {
+    size_t k;
+    size_t operator*() const { return k; }
+    Iterator& operator++() {
+      ++k;
+      return *this;
+    }
+    bool operator!=(const Iterator& other) const { return k != other.k; }
+  };
+  size_t first, last;
+  Iterator begin() const { return {first}; }
+  Iterator end() const { return {last}; }
+};
+
 // the ray samples of one candidate at X_WO: points of the common plane in the environment
 // cluster's coordinates, each cast down onto the environment and, where the object's surface
 // there is not known, up onto the object, within ray_window of the plane; `counter` counts the
@@ -468,7 +484,7 @@ class CandidateRays {
 
   // rays for samples [begin, end): down onto the environment, and up onto the object for the
   // samples whose object surface is not known (a cluster's own samples are on it)
-  void cast(size_t begin, size_t end) { cast_each(std::views::iota(begin, end)); }
+  void cast(size_t begin, size_t end) { cast_each(IndexRun{begin, end}); }
 
   // the same for the samples indexed by `ks`, in their order
   template <class Indices>
