@@ -1065,22 +1065,19 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
           order[next[level_of[node]]++] = first + node;
         }
       }
-      // (each level 32 rays at a time: two packets)
       for (int level = 0; level < levels; ++level) {
-        for (size_t from = level_start[size_t(level)], to = level_start[size_t(level) + 1];
-             from < to; from = to) {
-          const std::span<const size_t> cast =
-              std::span<const size_t>(order).subspan(from, to - from);
-          rays.cast_each(cast);
-          for (const size_t k : cast) {
-            if (samples[k].hit_env && samples[k].hit_object) {
-              lift = std::max(lift, samples[k].z_env - samples[k].z_object);
-            }
+        const size_t from = level_start[size_t(level)], to = level_start[size_t(level) + 1];
+        const std::span<const size_t> cast =
+            std::span<const size_t>(order).subspan(from, to - from);
+        rays.cast_each(cast);
+        for (const size_t k : cast) {
+          if (samples[k].hit_env && samples[k].hit_object) {
+            lift = std::max(lift, samples[k].z_env - samples[k].z_object);
           }
-          if (held_off(lift)) {
-            out.rejected_by = PlacementTest::kStability;
-            return out;
-          }
+        }
+        if (held_off(lift)) {
+          out.rejected_by = PlacementTest::kStability;
+          return out;
         }
       }
     }
