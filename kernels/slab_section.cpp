@@ -15,8 +15,12 @@ std::vector<double> plane_heights(const MatX3d& V, const PlaneFrame& plane) {
   return z;
 }
 
-std::vector<Eigen::Vector2d> slab_section_points(const MatX3d& V, const MatX3i& F,
-                                                 const PlaneFrame& plane, double half_width) {
+namespace {
+
+// the section of the triangles f that `next_face` yields (until it yields -1), appended to out
+template <class NextFace>
+void section(const MatX3d& V, const MatX3i& F, const PlaneFrame& plane, double half_width,
+             NextFace next_face, std::vector<Eigen::Vector2d>& out) {
   // each vertex's height over the plane; in-plane coordinates only where needed
   const Eigen::Index n = V.rows();
   const std::vector<double> z = plane_heights(V, plane);
@@ -24,9 +28,8 @@ std::vector<Eigen::Vector2d> slab_section_points(const MatX3d& V, const MatX3i& 
   // the triangles that reach the slab: their vertices in it (each once), and where their edges
   // cross its two faces (an edge shared by two triangles adds its points twice: harmless for a
   // hull)
-  std::vector<Eigen::Vector2d> out;
   std::vector<uint8_t> used(static_cast<size_t>(n), 0);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+  for (Eigen::Index f = next_face(); f >= 0; f = next_face()) {
     const std::array<size_t, 3> t = {size_t(F(f, 0)), size_t(F(f, 1)), size_t(F(f, 2))};
     const double lo = std::min({z[t[0]], z[t[1]], z[t[2]]});
     const double hi = std::max({z[t[0]], z[t[1]], z[t[2]]});
@@ -47,7 +50,26 @@ std::vector<Eigen::Vector2d> slab_section_points(const MatX3d& V, const MatX3i& 
       }
     }
   }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> slab_section_points(const MatX3d& V, const MatX3i& F,
+                                                 const PlaneFrame& plane, double half_width) {
+  std::vector<Eigen::Vector2d> out;
+  Eigen::Index f = 0;
+  section(
+      V, F, plane, half_width, [&]() -> Eigen::Index { return f < F.rows() ? f++ : -1; }, out);
   return out;
+}
+
+void slab_section_points(const MatX3d& V, const MatX3i& F, std::span<const int32_t> faces,
+                         const PlaneFrame& plane, double half_width,
+                         std::vector<Eigen::Vector2d>& out) {
+  size_t k = 0;
+  section(
+      V, F, plane, half_width,
+      [&]() -> Eigen::Index { return k < faces.size() ? Eigen::Index(faces[k++]) : -1; }, out);
 }
 
 }  // namespace plinth

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "kernels/cluster_samples.h"
@@ -27,5 +29,11 @@ inline Eigen::Vector2d plane_coordinates(const MatX3d& V, Eigen::Index v, const 
 /// repeated; empty when no triangle reaches the slab.
 std::vector<Eigen::Vector2d> slab_section_points(const MatX3d& V, const MatX3i& F,
                                                  const PlaneFrame& plane, double half_width);
+
+/// The same for the triangles of F indexed by `faces` only (each listed once), appended to
+/// `out`: the section of a chosen part of the mesh.
+void slab_section_points(const MatX3d& V, const MatX3i& F, std::span<const int32_t> faces,
+                         const PlaneFrame& plane, double half_width,
+                         std::vector<Eigen::Vector2d>& out);
 
 }  // namespace plinth

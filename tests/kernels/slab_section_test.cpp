@@ -49,5 +49,33 @@ TEST(SlabSection, ACubeCutThroughItsMiddleOrAtItsTopIsItsSquare) {
   EXPECT_TRUE(slab_section_points(V, F, plane, 0.1).empty());
 }
 
+TEST(SlabSection, ChosenFacesOnlyAreCutAndAppended) {
+  MatX3d V;
+  MatX3i F;
+  unit_cube(V, F);
+  PlaneFrame plane;
+  plane.origin = Eigen::Vector3d(0.5, 0.5, 0.5);
+  // the side at x = 1 (faces 6 and 7) through the middle: points on u = 0.5 only, after what
+  // was there
+  std::vector<Eigen::Vector2d> out = {Eigen::Vector2d(7, 7)};
+  const std::vector<int32_t> side = {6, 7};
+  slab_section_points(V, F, side, plane, 0.1, out);
+  ASSERT_GT(out.size(), 1u);
+  EXPECT_EQ(out.front(), Eigen::Vector2d(7, 7));
+  for (size_t k = 1; k < out.size(); ++k) {
+    EXPECT_NEAR(out[k].x(), 0.5, 1e-12);
+    EXPECT_LE(std::abs(out[k].y()), 0.5 + 1e-12);
+  }
+  // the top (faces 2 and 3) in a slab about the middle: nothing; about the top: its square
+  const std::vector<int32_t> top = {2, 3};
+  std::vector<Eigen::Vector2d> none;
+  slab_section_points(V, F, top, plane, 0.1, none);
+  EXPECT_TRUE(none.empty());
+  plane.origin.z() = 1.0;
+  std::vector<Eigen::Vector2d> square;
+  slab_section_points(V, F, top, plane, 0.1, square);
+  EXPECT_NEAR(polygon_area(convex_hull_2d(square)), 1.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace plinth
