@@ -96,6 +96,8 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
 
   raster_once_ = std::make_unique<std::once_flag[]>(nc);
   rasters_.resize(nc);
+  coplanar_hull_once_ = std::make_unique<std::once_flag[]>(nc);
+  coplanar_hulls_.resize(nc);
   mask_once_ = std::make_unique<std::once_flag[]>(nc);
   masks_.resize(nc);
   sample_once_ = std::make_unique<std::once_flag[]>(nc);
@@ -252,6 +254,36 @@ const SupportRaster* PlacementModel::support_raster(int32_t c, double half_width
         model_.mesh.V, model_.mesh.F, plane(c), clusters_.clusters[size_t(c)].faces, half_width));
   });
   return rasters_[size_t(c)].get();
+}
+
+const std::vector<Eigen::Vector2d>* PlacementModel::coplanar_hull(int32_t c, double window,
+                                                                  double slab,
+                                                                  double cos_angle) const {
+  // kept for one (window, slab, angle)
+  const std::array<double, 3> key = {window, slab, cos_angle};
+  std::call_once(coplanar_once_, [&] { coplanar_key_ = key; });
+  if (key != coplanar_key_) {
+    return nullptr;
+  }
+  std::call_once(coplanar_hull_once_[size_t(c)], [&] {
+    const Mesh& mesh = model_.mesh;
+    const Cluster& k = clusters_.clusters[size_t(c)];
+    // the cluster's faces within the window, and the other faces facing its way within the slab
+    // (each widened by 10 micrometres: the rays are cast in single precision)
+    constexpr double kRounding = 1e-5;
+    std::vector<int32_t> coplanar;
+    for (int32_t f = 0; f < int32_t(mesh.F.rows()); ++f) {
+      if (clusters_.face_cluster[size_t(f)] != c && face_normal(f).dot(k.n_M) >= cos_angle) {
+        coplanar.push_back(f);
+      }
+    }
+    std::vector<Eigen::Vector2d> points;
+    slab_section_points(mesh.V, mesh.F, k.faces, plane(c), window + kRounding, points);
+    slab_section_points(mesh.V, mesh.F, coplanar, plane(c), slab + kRounding, points);
+    drop_inner_points(points);
+    coplanar_hulls_[size_t(c)] = convex_hull_2d(std::move(points));
+  });
+  return &coplanar_hulls_[size_t(c)];
 }
 
 const BandMask* PlacementModel::band_mask(int32_t c, double lo, double hi) const {
@@ -468,8 +500,18 @@ class CandidateRays {
         options_(options),
         h_(options.ray_window),
         cos_coplanar_(std::cos(options.coplanar_angle)),
-        raster_(env.support_raster(e.id, options.ray_window)),
+        env_raster_(env.support_raster(e.id, options.ray_window)),
         counter_(counter) {
+    // the common plane's coordinates in the object cluster's plane: an affine map
+    const PlaneFrame plane_O = object.plane(o.id);
+    const Eigen::Vector3d p_O0 = X_OW_ * e.p_MC - plane_O.origin;
+    uw0_ = Eigen::Vector2d(p_O0.dot(plane_O.u), p_O0.dot(plane_O.w));
+    const auto to_object = [&](const Eigen::Vector3d& d_W) {
+      const Eigen::Vector3d d_O = X_OW_.linear() * d_W;
+      return Eigen::Vector2d(d_O.dot(plane_O.u), d_O.dot(plane_O.w));
+    };
+    du_ = to_object(e.u_M);
+    dw_ = to_object(e.w_M);
     // (widened by a micrometre: the rays are cast in single precision)
     for (const Eigen::Vector2d& q : slab_region) {
       region_box_.extend(q);
@@ -481,6 +523,12 @@ class CandidateRays {
   }
 
   std::vector<RaySample> samples;
+
+  /// A point of the common plane (the environment cluster's coordinates) in the object
+  /// cluster's plane coordinates.
+  Eigen::Vector2d object_plane_point(const Eigen::Vector2d& p_E) const {
+    return uw0_ + p_E.x() * du_ + p_E.y() * dw_;
+  }
 
   // rays for samples [begin, end): down onto the environment, and up onto the object for the
   // samples whose object surface is not known (a cluster's own samples are on it)
@@ -494,20 +542,20 @@ class CandidateRays {
     down_.clear();
     upward_.clear();
     for (const size_t k : ks) {
-      const Eigen::Vector2d& p = samples[k].p_E;
+      RaySample& r = samples[k];
+      const Eigen::Vector2d& p = r.p_E;
       const Eigen::Vector3d p_W = e_.p_MC + p.x() * e_.u_M + p.y() * e_.w_M;
-      // (where the raster decides, the environment cluster's own face, without a ray)
-      const std::optional<RasterHit> known = raster_ ? raster_->down_hit(p) : std::nullopt;
-      samples[k].cast_down = !known;
+      // (where the environment cluster's raster decides, without a ray: the first face down
+      // the common plane's normal, or none)
+      const std::optional<RasterHit> known = env_raster_ ? env_raster_->down_hit(p) : std::nullopt;
+      r.cast_down = !known;
       if (known) {
-        samples[k].hit_env = true;
-        samples[k].z_env = known->z;
-        samples[k].on_env = true;
+        classify_env(r, known->face, known->z);
       } else {
         down_.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
       }
-      samples[k].cast_up = !samples[k].object_known && region_box_.contains(p);
-      if (samples[k].cast_up) {
+      r.cast_up = !r.object_known && region_box_.contains(p);
+      if (r.cast_up) {
         upward_.push_back({(X_OW_ * (p_W - h * n_E)).cast<float>(),
                            (X_OW_.linear() * n_E).cast<float>(), float(2 * h)});
       }
@@ -517,33 +565,45 @@ class CandidateRays {
     env_.rays().intersect(down_, down_hits_);
     object_.rays().intersect(upward_, up_hits_);
     counter_ += int64_t(down_.size() + upward_.size());
-    // what each ray met: the environment cluster (or a face coplanar with it), the object's
-    // cluster (or, on a hull facet, wherever the object reaches its plane)
-    const std::vector<int32_t>& env_face_cluster = env_.clusters().face_cluster;
-    const std::vector<int32_t>& object_face_cluster = object_.clusters().face_cluster;
     size_t down = 0, u = 0;
     for (const size_t k : ks) {
       RaySample& r = samples[k];
-      const RayScene::BatchHit dh = r.cast_down ? down_hits_[down++] : RayScene::BatchHit{};
-      if (dh.face >= 0) {
-        r.hit_env = true;
-        r.z_env = h - double(dh.t);
-        r.on_env = env_face_cluster[size_t(dh.face)] == e_.id ||
-                   (std::abs(r.z_env) <= options_.coplanar_slab &&
-                    env_.face_normal(dh.face).dot(n_E) >= cos_coplanar_);
+      if (r.cast_down) {
+        const RayScene::BatchHit& dh = down_hits_[down++];
+        classify_env(r, dh.face, h - double(dh.t));
       }
       if (r.cast_up) {
         const RayScene::BatchHit& uh = up_hits_[u++];
-        if (uh.face >= 0) {
-          r.hit_object = true;
-          r.z_object = -h + double(uh.t);
-          r.on_object = object_face_cluster[size_t(uh.face)] == o_.id ||
-                        (std::abs(r.z_object) <= options_.coplanar_slab &&
-                         (facet_ || (X_WO_.linear() * object_.face_normal(uh.face)).dot(-n_E) >=
-                                        cos_coplanar_));
-        }
+        classify_object(r, uh.face, -h + double(uh.t));
       }
     }
+  }
+
+ private:
+  // what a sample's downward ray met (face -1: nothing) at height z: the environment cluster,
+  // or a face coplanar with it
+  void classify_env(RaySample& r, int32_t face, double z) const {
+    if (face < 0) {
+      return;
+    }
+    r.hit_env = true;
+    r.z_env = z;
+    r.on_env = env_.clusters().face_cluster[size_t(face)] == e_.id ||
+               (std::abs(z) <= options_.coplanar_slab &&
+                env_.face_normal(face).dot(e_.n_M) >= cos_coplanar_);
+  }
+  // what its upward ray met at height z: the object's cluster, or (on a hull facet) wherever the
+  // object reaches its plane
+  void classify_object(RaySample& r, int32_t face, double z) const {
+    if (face < 0) {
+      return;
+    }
+    r.hit_object = true;
+    r.z_object = z;
+    r.on_object =
+        object_.clusters().face_cluster[size_t(face)] == o_.id ||
+        (std::abs(z) <= options_.coplanar_slab &&
+         (facet_ || (X_WO_.linear() * object_.face_normal(face)).dot(-e_.n_M) >= cos_coplanar_));
   }
 
  private:
@@ -555,7 +615,8 @@ class CandidateRays {
   const Eigen::Isometry3d X_WO_, X_OW_;
   const PlacementOptions& options_;
   const double h_, cos_coplanar_;
-  const SupportRaster* raster_;
+  const SupportRaster* env_raster_;
+  Eigen::Vector2d uw0_, du_, dw_;  // the common plane's point (0, 0) and axes in plane_O's
   int64_t& counter_;
   std::vector<RayScene::Ray> down_, upward_;
   std::vector<RayScene::BatchHit> down_hits_, up_hits_;
@@ -566,10 +627,10 @@ class CandidateRays {
 // its support lies within the object's surface near the common plane (`region`, slab_region),
 // so a gravity line (meeting the plane at q_E, the CoG t above it) that misses that region's
 // hull by the margin a rest needs, or by the tipping angle, cannot stand, whatever the rays find
+// (`slack`, metres: the rounding between this bound and the rays')
 bool may_stand(const std::vector<Eigen::Vector2d>& region, const Eigen::Vector2d& q_E, double t,
-               const PlacementOptions& options) {
-  constexpr double kSlack = 1e-6;  // metres: rounding between this bound and the rays'
-  const double bound = convex_polygon_margin(region, q_E) + kSlack;
+               const PlacementOptions& options, double slack) {
+  const double bound = convex_polygon_margin(region, q_E) + slack;
   return !(bound < options.min_margin - 1e-9 ||
            (t >= 0 && std::atan2(bound, t) < options.min_tip_angle));
 }
@@ -802,13 +863,20 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const Eigen::Vector3d d_Q = p_WG + t * g_W - e.p_MC;
   const Eigen::Vector2d q_E(d_Q.dot(e.u_M), d_Q.dot(e.w_M));
 
-  // stability, bounded before any ray (a hook is judged later)
+  // stability, bounded before any ray (a hook is judged later): the support lies within the
+  // object's surface near the common plane and within the environment's surface that counts
+  // as its cluster's
   const std::vector<Eigen::Vector2d> region =
       slab_region(object, c.object_cluster, e, X_WO, options.ray_window);
-  if (options.stability_bound && (t >= 0 || o.convexity == Convexity::kConvex) &&
-      !may_stand(region, q_E, t, options)) {
-    out.rejected_by = PlacementTest::kStability;
-    return out;
+  if (options.stability_bound && (t >= 0 || o.convexity == Convexity::kConvex)) {
+    const std::vector<Eigen::Vector2d>* env_region = env.coplanar_hull(
+        e.id, options.ray_window, options.coplanar_slab, std::cos(options.coplanar_angle));
+    // (the environment's rays start metres from its origin, in single precision: a looser slack)
+    if (!may_stand(region, q_E, t, options, 1e-6) ||
+        (env_region != nullptr && !may_stand(*env_region, q_E, t, options, 1e-5))) {
+      out.rejected_by = PlacementTest::kStability;
+      return out;
+    }
   }
 
   // the object cluster's samples on the common plane, in the environment cluster's coordinates
@@ -1024,18 +1092,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
               ? object.band_mask(c.object_cluster, 2 * options.coplanar_slab, options.ray_window)
               : nullptr;
       if (band != nullptr && band->marked_cells() > 0) {
-        const PlaneFrame plane_c = object.plane(c.object_cluster);
-        const Eigen::Isometry3d X_OW = X_WO.inverse();
-        const auto to_object = [&](const Eigen::Vector3d& d_W) {
-          const Eigen::Vector3d d_O = X_OW.linear() * d_W;
-          return Eigen::Vector2d(d_O.dot(plane_c.u), d_O.dot(plane_c.w));
-        };
-        const Eigen::Vector3d p_O0 = X_OW * e.p_MC - plane_c.origin;
-        const Eigen::Vector2d uw0(p_O0.dot(plane_c.u), p_O0.dot(plane_c.w));
-        const Eigen::Vector2d du = to_object(e.u_M), dw = to_object(e.w_M);
         for (size_t k = first; k < samples.size(); ++k) {
-          const Eigen::Vector2d& p = samples[k].p_E;
-          level_of[k - first] = band->marked(uw0 + p.x() * du + p.y() * dw) ? 0 : 1;
+          level_of[k - first] = band->marked(rays.object_plane_point(samples[k].p_E)) ? 0 : 1;
         }
       }
       // cast those first, then the rest coarse to fine (every 4th node each way, then every

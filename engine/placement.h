@@ -86,9 +86,18 @@ class PlacementModel {
   /// Made on first use and kept (lock-free for the first half-width asked).
   const std::vector<Eigen::Vector2d>& slab_hull(int32_t c, double half_width) const;
 
-  /// The raster of cluster c on its plane (kernels/support_raster): where a ray down onto it
-  /// from half_width above needs no ray. Made on first use for the first half-width asked
-  /// (null for others: cast the rays).
+  /// The convex hull (counter-clockwise, in cluster c's plane coordinates u, w) of where a ray
+  /// straight down onto c's plane can land on c: c's own faces within `window` of the plane,
+  /// and the faces within `slab` of it whose normals lie within acos(cos_angle) of its normal
+  /// (coplanar faces, which count as c's). Whatever supports a placement on c lies in it, so a
+  /// gravity line outside it by the margin a rest needs cannot stand. Made on first use for the
+  /// first (window, slab, cos_angle) asked (null for others).
+  const std::vector<Eigen::Vector2d>* coplanar_hull(int32_t c, double window, double slab,
+                                                    double cos_angle) const;
+
+  /// The raster of cluster c on its plane over the cluster's extent (kernels/support_raster):
+  /// where a ray down onto it from half_width above needs no ray. Made on first use for the
+  /// first half-width asked (null for others: cast the rays).
   const SupportRaster* support_raster(int32_t c, double half_width) const;
 
   /// Where the model's surface lies between heights lo and hi beyond cluster c's plane (along
@@ -152,6 +161,10 @@ class PlacementModel {
   mutable std::unique_ptr<std::once_flag[]> raster_once_;
   mutable std::vector<std::unique_ptr<SupportRaster>> rasters_;
   mutable std::atomic<double> raster_half_width_{-1};  // of the rasters kept
+  mutable std::once_flag coplanar_once_;
+  mutable std::array<double, 3> coplanar_key_{};  // window, slab, cos_angle of the hulls kept
+  mutable std::unique_ptr<std::once_flag[]> coplanar_hull_once_;
+  mutable std::vector<std::vector<Eigen::Vector2d>> coplanar_hulls_;  // per cluster
   mutable std::once_flag band_once_;
   mutable double band_lo_ = 0, band_hi_ = 0;  // of the masks kept
   mutable std::unique_ptr<std::once_flag[]> mask_once_;
@@ -230,8 +243,10 @@ struct PlacementOptions {
   /// A contact point must lie within this distance of the object's surface, metres.
   double contact_tolerance = 0.01;
   /// Reject, before any ray, the candidates whose gravity line misses the hull of the object's
-  /// surface near the common plane by the margin a rest needs (PlacementModel::slab_hull): the
-  /// same placements, found sooner. Off only to check that it changes no answer.
+  /// surface near the common plane (PlacementModel::slab_hull) or the hull of the environment's
+  /// surface that counts as its cluster's (PlacementModel::coplanar_hull) by the margin a rest
+  /// needs: the same placements, found sooner (some candidates that the inclusion rays would
+  /// reject are counted as stability's). Off only to check that it changes no answer.
   bool stability_bound = true;
   /// Stop a candidate's rays once its lift shows it held off its support by another part of the
   /// object (more overlap than any touching sample can have), casting first where the

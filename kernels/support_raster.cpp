@@ -2,6 +2,7 @@
 #include "kernels/support_raster.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -9,9 +10,6 @@
 
 namespace plinth {
 namespace {
-
-// faces beyond the slab by less than this may still meet a ray cast in single precision
-constexpr double kSlabMargin = 1e-5;  // metres
 
 // whether the triangle abc (seen along the normal; possibly a segment, a face seen edge-on)
 // overlaps the box [lo, hi] (widened by `slack`): no separating axis among the box's two and
@@ -33,61 +31,82 @@ bool overlaps(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::V
   return true;
 }
 
+// distance from q to the segment [a, a + e]
+double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& e,
+                        const Eigen::Vector2d& q) {
+  const double len2 = e.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((q - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * e - q).norm();
+}
+
 }  // namespace
 
 std::optional<RasterHit> SupportRaster::down_hit(const Eigen::Vector2d& uw) const {
-  // the cell, and its faces (none: rays decide there)
+  // the cell (off the grid, or crowded: the rays decide)
   const Eigen::Vector2d g = (uw - lo_) / cell_;
   if (!(g.x() >= 0 && g.y() >= 0 && g.x() < nu_ && g.y() < nw_)) {
     return std::nullopt;
   }
   const size_t cell = size_t(int(g.x())) * size_t(nw_) + size_t(int(g.y()));
-  // the one face holding uw strictly inside; on an edge, or in none, the rays decide
-  constexpr double kEdge = 1e-9;
-  const Face* holder = nullptr;
-  Eigen::Vector3d weights;
+  if (!clean_[cell]) {
+    return std::nullopt;
+  }
+  // the highest face within the slab that holds uw well inside; near an edge, a side of the
+  // slab or a face at the same height, the rays decide. (Faces wholly below the highest found
+  // cannot be met first: with the cell's faces highest first, the search ends at them)
+  constexpr double kTol = kRasterTolerance;
+  RasterHit best;
   for (int32_t k = offsets_[cell]; k < offsets_[cell + 1]; ++k) {
     const Face& f = faces_[size_t(cell_faces_[size_t(k)])];
-    const Eigen::Vector2d v = uw - f.p0;
-    const double w1 = cross_2d(v, f.e2) * f.inv_d;
-    const double w2 = cross_2d(f.e1, v) * f.inv_d;
-    const double w0 = 1.0 - w1 - w2;
-    const double lowest = std::min({w0, w1, w2});
-    if (lowest >= -kEdge) {
-      if (lowest <= kEdge || holder) {
+    if (best.face >= 0 && f.z_max < best.z - kTol) {
+      break;
+    }
+    // (seen edge-on: met only on its line)
+    if (f.edge_on) {
+      const Eigen::Vector2d& p0 = f.m[0];
+      const Eigen::Vector2d &e1 = f.m[1], &e2 = f.m[2];
+      if (std::min({segment_distance(p0, e1, uw), segment_distance(p0 + e1, e2 - e1, uw),
+                    segment_distance(p0, e2, uw)}) <= kTol) {
         return std::nullopt;
       }
-      holder = &f;
-      weights = {w0, w1, w2};
+      continue;
+    }
+    // the distance inside its nearest edge, and its height there
+    const double lowest =
+        std::min({f.m[0].dot(uw) + f.c.x(), f.m[1].dot(uw) + f.c.y(), f.m[2].dot(uw) + f.c.z()});
+    if (lowest <= -kTol) {
+      continue;
+    }
+    if (lowest < kTol) {
+      return std::nullopt;
+    }
+    const double z = f.g.dot(uw) + f.z0;
+    if (std::abs(std::abs(z) - half_width_) < kTol) {
+      return std::nullopt;
+    }
+    if (std::abs(z) > half_width_) {
+      continue;
+    }
+    if (best.face >= 0 && std::abs(z - best.z) < kTol) {
+      return std::nullopt;
+    }
+    if (best.face < 0 || z > best.z) {
+      best = RasterHit{f.id, z};
     }
   }
-  if (!holder) {
-    return std::nullopt;
-  }
-  const double z = weights.dot(holder->z);
-  if (std::abs(z) > half_width_) {
-    return std::nullopt;
-  }
-  return RasterHit{holder->id, z};
+  return best;
 }
 
 int64_t SupportRaster::clean_cells() const {
-  int64_t n = 0;
-  for (size_t c = 0; c + 1 < offsets_.size(); ++c) {
-    n += offsets_[c + 1] > offsets_[c] ? 1 : 0;
-  }
-  return n;
+  return std::count(clean_.begin(), clean_.end(), uint8_t(1));
 }
 
 SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const PlaneFrame& plane,
-                                   std::span<const int32_t> patch, double half_width, int max_cells,
-                                   int max_faces, double min_cell) {
+                                   std::span<const int32_t> extent, double half_width,
+                                   int max_cells, int max_faces, double min_cell) {
   SupportRaster r;
   r.half_width_ = half_width;
-  if (patch.empty()) {
-    r.offsets_.assign(1, 0);
-    return r;
-  }
+  r.offsets_.assign(1, 0);
   // every vertex in the plane's coordinates (u, w) and its height z along n
   const Eigen::Index nv = V.rows();
   std::vector<Eigen::Vector3d> uwz(static_cast<size_t>(nv));
@@ -96,35 +115,36 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
     uwz[size_t(v)] = {d.dot(plane.u), d.dot(plane.w), d.dot(plane.n)};
   }
 
-  // the patch faces seen along n, and the grid over their extent
-  std::vector<char> in_patch(static_cast<size_t>(F.rows()), 0);
-  Eigen::AlignedBox2d extent;
-  double patch_low = std::numeric_limits<double>::infinity();
-  for (const int32_t f : patch) {
-    in_patch[size_t(f)] = 1;
-    SupportRaster::Face face;
-    face.id = f;
-    face.p0 = uwz[size_t(F(f, 0))].head<2>();
-    face.p1 = uwz[size_t(F(f, 1))].head<2>();
-    face.p2 = uwz[size_t(F(f, 2))].head<2>();
-    face.z = {uwz[size_t(F(f, 0))].z(), uwz[size_t(F(f, 1))].z(), uwz[size_t(F(f, 2))].z()};
-    face.e1 = face.p1 - face.p0;
-    face.e2 = face.p2 - face.p0;
-    face.inv_d = 1.0 / cross_2d(face.e1, face.e2);  // (infinite seen edge-on: never listed)
-    r.faces_.push_back(face);
-    patch_low = std::min(patch_low, face.z.minCoeff());
-    extent.extend(face.p0);
-    extent.extend(face.p1);
-    extent.extend(face.p2);
+  // the faces that reach the slab (a face beyond it by a hair may still meet a ray cast in
+  // single precision)
+  const double reach = half_width + 2 * kRasterTolerance;
+  std::vector<int32_t> slab_faces;
+  for (int32_t f = 0; f < int32_t(F.rows()); ++f) {
+    const double a = uwz[size_t(F(f, 0))].z(), b = uwz[size_t(F(f, 1))].z(),
+                 c = uwz[size_t(F(f, 2))].z();
+    if (std::max({a, b, c}) >= -reach && std::min({a, b, c}) <= reach) {
+      slab_faces.push_back(f);
+    }
   }
-  const Eigen::Vector2d size = extent.sizes();
-  r.lo_ = extent.min();
+
+  // the grid over the extent's faces (or the slab's) seen along n
+  Eigen::AlignedBox2d region;
+  for (const int32_t f : extent.empty() ? std::span<const int32_t>(slab_faces) : extent) {
+    for (int j = 0; j < 3; ++j) {
+      region.extend(uwz[size_t(F(f, j))].head<2>());
+    }
+  }
+  if (region.isEmpty()) {
+    return r;
+  }
+  const Eigen::Vector2d size = region.sizes();
+  r.lo_ = region.min();
   r.cell_ = std::max(size.maxCoeff() / max_cells, min_cell);
   r.nu_ = std::max(1, int(std::ceil(size.x() / r.cell_)));
   r.nw_ = std::max(1, int(std::ceil(size.y() / r.cell_)));
   const size_t cells = size_t(r.nu_) * size_t(r.nw_);
-  // (a face touching a cell within a hair of its side counts as reaching in)
-  const double slack = 1e-9 * std::max(size.maxCoeff(), 1e-3);
+  // (a face touching a cell within the tolerance of its side counts as reaching in)
+  const double slack = 2 * kRasterTolerance;
 
   // the cells a box in the plane touches, as inclusive index ranges (empty: none)
   auto cell_range = [&](const Eigen::AlignedBox2d& box, int& i0, int& i1, int& j0, int& j1) {
@@ -140,25 +160,30 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
     j1 = std::min(r.nw_ - 1, index(b.y(), r.nw_));
     return i0 <= i1 && j0 <= j1;
   };
-
-  // cells reached by other faces within the slab (or by a patch face seen edge-on) are
-  // unclean; the others count their patch faces. (Faces wholly below the patch's lowest point
-  // are met, if at all, after the patch face above them: they leave a cell clean)
-  std::vector<int32_t> count(cells, 0);
-  std::vector<char> unclean(cells, 0);
-  const double reach = half_width + kSlabMargin;
-  // whether a face with heights in [z_lo, z_hi] can meet a ray of the window before the patch
-  const auto reaches_slab = [&](double z_lo, double z_hi, bool patch_face) {
-    return z_hi >= -reach && z_lo <= reach && (patch_face || z_hi >= patch_low - kSlabMargin);
+  // each cell a face overlaps, by `visit(cell)`
+  const auto for_cells = [&](const std::array<Eigen::Vector2d, 3>& corners,
+                             const Eigen::AlignedBox2d& box, auto visit) {
+    int i0, i1, j0, j1;
+    cell_range(box, i0, i1, j0, j1);
+    const Eigen::Vector2d &p0 = corners[0], &p1 = corners[1], &p2 = corners[2];
+    for (int i = i0; i <= i1; ++i) {
+      for (int j = j0; j <= j1; ++j) {
+        const Eigen::Vector2d lo = r.lo_ + r.cell_ * Eigen::Vector2d(i, j);
+        if (overlaps(p0, p1, p2, lo, lo + Eigen::Vector2d::Constant(r.cell_), slack)) {
+          visit(size_t(i) * size_t(r.nw_) + size_t(j));
+        }
+      }
+    }
   };
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+
+  // the slab's faces over the grid, seen along n, and how many reach each cell
+  std::vector<Eigen::AlignedBox2d> boxes;
+  std::vector<std::array<Eigen::Vector2d, 3>> seen;
+  std::vector<int32_t> count(cells, 0);
+  for (const int32_t f : slab_faces) {
     const Eigen::Vector3d& a = uwz[size_t(F(f, 0))];
     const Eigen::Vector3d& b = uwz[size_t(F(f, 1))];
     const Eigen::Vector3d& c = uwz[size_t(F(f, 2))];
-    if (!reaches_slab(std::min({a.z(), b.z(), c.z()}), std::max({a.z(), b.z(), c.z()}),
-                      in_patch[size_t(f)])) {
-      continue;
-    }
     Eigen::AlignedBox2d box(a.head<2>());
     box.extend(b.head<2>());
     box.extend(c.head<2>());
@@ -166,59 +191,64 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
     if (!cell_range(box, i0, i1, j0, j1)) {
       continue;
     }
-    const double area2 = std::abs(cross_2d(b.head<2>() - a.head<2>(), c.head<2>() - a.head<2>()));
-    const bool edge_on = area2 <= 1e-12 * box.diagonal().squaredNorm();
-    const bool dirty = !in_patch[size_t(f)] || edge_on;
-    for (int i = i0; i <= i1; ++i) {
-      for (int j = j0; j <= j1; ++j) {
-        const Eigen::Vector2d lo = r.lo_ + r.cell_ * Eigen::Vector2d(i, j);
-        if (!overlaps(a.head<2>(), b.head<2>(), c.head<2>(), lo,
-                      lo + Eigen::Vector2d::Constant(r.cell_), slack)) {
-          continue;
-        }
-        const size_t cell = size_t(i) * size_t(r.nw_) + size_t(j);
-        if (dirty) {
-          unclean[cell] = 1;
-        } else {
-          ++count[cell];
-        }
+    SupportRaster::Face face;
+    face.id = f;
+    face.z_max = std::max({a.z(), b.z(), c.z()});
+    const Eigen::Vector2d p0 = a.head<2>(), e1 = b.head<2>() - p0, e2 = c.head<2>() - p0;
+    const double d = cross_2d(e1, e2);
+    face.edge_on = std::abs(d) <= 1e-12 * box.diagonal().squaredNorm();
+    if (face.edge_on) {
+      face.m[0] = p0;
+      face.m[1] = e1;
+      face.m[2] = e2;
+      face.c.setZero();
+      face.g.setZero();
+      face.z0 = 0;
+    } else {
+      // (the height's gradient from the corners' heights; each edge's inward unit normal,
+      // whichever way the face winds)
+      const double dz1 = b.z() - a.z(), dz2 = c.z() - a.z();
+      face.g = Eigen::Vector2d(dz1 * e2.y() - dz2 * e1.y(), dz2 * e1.x() - dz1 * e2.x()) / d;
+      face.z0 = a.z() - face.g.dot(p0);
+      const double sign = d > 0 ? 1.0 : -1.0;
+      const Eigen::Vector2d corner[3] = {p0, p0 + e1, p0 + e2};
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector2d e = corner[(k + 1) % 3] - corner[k];
+        face.m[k] = sign * Eigen::Vector2d(-e.y(), e.x()) / e.norm();
+        face.c[k] = -face.m[k].dot(corner[k]);
       }
     }
+    const std::array<Eigen::Vector2d, 3> corners = {a.head<2>(), b.head<2>(), c.head<2>()};
+    for_cells(corners, box, [&](size_t cell) { ++count[cell]; });
+    r.faces_.push_back(face);
+    boxes.push_back(box);
+    seen.push_back(corners);
   }
 
-  // the clean cells' lists of patch faces
+  // the cells' lists (a crowded cell lists none, and decides nothing)
+  r.clean_.assign(cells, 0);
   r.offsets_.assign(cells + 1, 0);
   for (size_t cell = 0; cell < cells; ++cell) {
-    const bool listed = !unclean[cell] && count[cell] <= max_faces;
+    const bool listed = count[cell] <= max_faces;
+    r.clean_[cell] = listed ? 1 : 0;
     r.offsets_[cell + 1] = r.offsets_[cell] + (listed ? count[cell] : 0);
   }
   r.cell_faces_.resize(size_t(r.offsets_[cells]));
   std::vector<int32_t> fill(r.offsets_.begin(), r.offsets_.end() - 1);
   for (size_t k = 0; k < r.faces_.size(); ++k) {
-    const SupportRaster::Face& face = r.faces_[k];
-    if (!reaches_slab(face.z.minCoeff(), face.z.maxCoeff(), true)) {
-      continue;
-    }
-    Eigen::AlignedBox2d box(face.p0);
-    box.extend(face.p1);
-    box.extend(face.p2);
-    int i0, i1, j0, j1;
-    if (!cell_range(box, i0, i1, j0, j1)) {
-      continue;
-    }
-    for (int i = i0; i <= i1; ++i) {
-      for (int j = j0; j <= j1; ++j) {
-        const Eigen::Vector2d lo = r.lo_ + r.cell_ * Eigen::Vector2d(i, j);
-        if (!overlaps(face.p0, face.p1, face.p2, lo, lo + Eigen::Vector2d::Constant(r.cell_),
-                      slack)) {
-          continue;
-        }
-        const size_t cell = size_t(i) * size_t(r.nw_) + size_t(j);
-        if (fill[cell] < r.offsets_[cell + 1]) {
-          r.cell_faces_[size_t(fill[cell]++)] = int32_t(k);
-        }
+    for_cells(seen[k], boxes[k], [&](size_t cell) {
+      if (r.clean_[cell]) {
+        r.cell_faces_[size_t(fill[cell]++)] = int32_t(k);
       }
-    }
+    });
+  }
+  // highest first (ties by index: the same raster from the same mesh)
+  for (size_t cell = 0; cell < cells; ++cell) {
+    std::sort(r.cell_faces_.begin() + r.offsets_[cell],
+              r.cell_faces_.begin() + r.offsets_[cell + 1], [&](int32_t a, int32_t b) {
+                const double za = r.faces_[size_t(a)].z_max, zb = r.faces_[size_t(b)].z_max;
+                return za > zb || (za == zb && a < b);
+              });
   }
   return r;
 }

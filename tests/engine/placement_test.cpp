@@ -553,6 +553,27 @@ TEST(Placement, TheStabilityBoundChangesNoAnswer) {
   expect_bound_changes_no_answer(*mug, *table, {0.2, 0.1, 0.75});
   const Eigen::Vector3d p_WShelf = shelf->bounds().center();
   expect_bound_changes_no_answer(*mug, *shelf, {p_WShelf.x(), p_WShelf.y(), 0.0});
+  // two boards 1 mm apart, the left one tilted down by 2 degrees from its right edge (its own
+  // cluster, but its faces near that edge count as the right board's: within the coplanar slab
+  // and angle): a block aimed half a millimetre inside the right board's edge rests on both,
+  // which the environment's part of the bound must allow for
+  ScenePart left{"gen:box:x=0.3,y=0.3,z=0.02"}, right{"gen:box:x=0.3,y=0.3,z=0.02"};
+  const Eigen::Matrix3d tilt =
+      Eigen::AngleAxisd(-2.0 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  left.X_WP.linear() = tilt;
+  left.X_WP.translation() = Eigen::Vector3d(0, 0, 0.02) - tilt * Eigen::Vector3d(0.15, 0, 0.02);
+  right.X_WP.translation() = Eigen::Vector3d(0.151, 0, 0);
+  const auto boards = prepare_placement_model(load_scene({left, right}, "two boards"));
+  const auto block = prepare("gen:box:x=0.1,y=0.1,z=0.05");
+  const auto [a, b] =
+      with_and_without(*block, *boards, {0.0015, 0, 0.02}, &PlacementOptions::stability_bound);
+  EXPECT_TRUE(std::any_of(a.placements.begin(), a.placements.end(),
+                          [](const Placement& p) { return p.at_click; }));
+  // and aimed a tenth of a millimetre inside the far edge: the candidates at the click fall
+  // before any ray (the environment hull leaves no margin there)
+  const auto [c, d] =
+      with_and_without(*block, *boards, {0.3009, 0, 0.02}, &PlacementOptions::stability_bound);
+  EXPECT_LT(c.rays, d.rays);
 }
 
 // ... the held-off bound: the same rejection counts too (it decides early what judge_support

@@ -74,6 +74,16 @@ PlaneFrame floor_plane() {
   return p;
 }
 
+// the ray's answer at uw: the first face from kWindow above the plane down to kWindow below
+// (-1: none), and its height
+RasterHit ray_answer(const RayScene& rays, const PlaneFrame& plane, const Eigen::Vector2d& uw,
+                     double window = kWindow) {
+  const Eigen::Vector3d origin =
+      plane.origin + uw.x() * plane.u + uw.y() * plane.w + window * plane.n;
+  const RayScene::Hit hit = rays.intersect(origin, -plane.n, 2 * window);
+  return RasterHit{hit.face, hit.face >= 0 ? window - hit.t : 0.0};
+}
+
 TEST(SupportRaster, EveryDecidedPointIsWhereTheRayHits) {
   const Room room;
   const MatX3d V = room.s.V();
@@ -83,7 +93,7 @@ TEST(SupportRaster, EveryDecidedPointIsWhereTheRayHits) {
   const SupportRaster raster = build_support_raster(V, F, plane, room.patch, kWindow, 200);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.2, 1.2);
-  int decided = 0;
+  int decided = 0, on_mat = 0;
   for (int k = 0; k < 20000; ++k) {
     const Eigen::Vector2d uw(u(rng), u(rng));
     const std::optional<RasterHit> known = raster.down_hit(uw);
@@ -91,51 +101,109 @@ TEST(SupportRaster, EveryDecidedPointIsWhereTheRayHits) {
       continue;
     }
     ++decided;
-    const Eigen::Vector3d origin =
-        plane.origin + uw.x() * plane.u + uw.y() * plane.w + kWindow * plane.n;
-    const RayScene::Hit hit = rays.intersect(origin, -plane.n, 2 * kWindow);
+    const RasterHit hit = ray_answer(rays, plane, uw);
     ASSERT_EQ(known->face, hit.face) << uw.transpose();
-    EXPECT_NEAR(known->z, kWindow - hit.t, 1e-6);
+    EXPECT_NEAR(known->z, hit.z, 1e-6);
+    on_mat += std::abs(known->z - 0.005) < 1e-9 ? 1 : 0;
   }
-  // most of the floor decides: not under the mat, beside the wall or beyond the floor
-  EXPECT_GT(decided, 20000 * 0.55);
+  // nearly all of the floor's extent decides (the mat too, over the floor); not on the wall's
+  // line or the faces' edges
+  EXPECT_GT(decided, int(20000 * (2.0 * 2.0) / (2.4 * 2.4) * 0.97));
+  EXPECT_GT(on_mat, 0);
 }
 
-TEST(SupportRaster, NothingIsDecidedWhereSomethingElseReachesTheSlab) {
+TEST(SupportRaster, RandomCluttersAnswerAsTheRaysDo) {
+  // triangles strewn about the plane at heights across and beyond the window, some standing
+  // on edge: every decided point is the ray's first face (or its miss)
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> xy(0.0, 0.2), z(-0.02, 0.02), d(-0.01, 0.01);
+  Scene s;
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::Vector3d a(xy(rng), xy(rng), z(rng));
+    const int b = int(s.v.size());
+    if (k % 10 == 0) {  // vertical
+      const Eigen::Vector3d e(d(rng), d(rng), 0);
+      s.v.insert(s.v.end(), {a, a + e, a + Eigen::Vector3d(0, 0, 0.008)});
+    } else {
+      s.v.insert(s.v.end(), {a, a + Eigen::Vector3d(d(rng), d(rng), 0.3 * d(rng)),
+                             a + Eigen::Vector3d(d(rng), d(rng), 0.3 * d(rng))});
+    }
+    s.f.emplace_back(b, b + 1, b + 2);
+  }
+  const MatX3d V = s.V();
+  const MatX3i F = s.F();
+  const RayScene rays(V, F);
+  PlaneFrame plane;
+  plane.origin = Eigen::Vector3d(0.1, 0.1, 0.0);
+  const SupportRaster raster = build_support_raster(V, F, plane, {}, kWindow, 64, 16, 0.002);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  int decided = 0, misses = 0, tried = 20000;
+  for (int k = 0; k < tried; ++k) {
+    const Eigen::Vector2d uw(u(rng), u(rng));
+    const std::optional<RasterHit> known = raster.down_hit(uw);
+    if (!known) {
+      continue;
+    }
+    ++decided;
+    misses += known->face < 0 ? 1 : 0;
+    const RasterHit hit = ray_answer(rays, plane, uw);
+    ASSERT_EQ(known->face, hit.face) << uw.transpose();
+    EXPECT_NEAR(known->z, hit.z, 1e-6);
+  }
+  EXPECT_GT(decided, tried / 2);
+  EXPECT_GT(misses, 0);
+  EXPECT_LT(misses, decided);
+}
+
+TEST(SupportRaster, WhatIsAndIsNotDecided) {
   const Room room;
   const MatX3d V = room.s.V();
   const MatX3i F = room.s.F();
   const PlaneFrame plane = floor_plane();
   const SupportRaster raster = build_support_raster(V, F, plane, room.patch, kWindow, 200);
-  // under the mat, on the wall's line, beyond the floor, on an edge between floor faces
-  EXPECT_FALSE(raster.down_hit({0.7, 0.7}));
+  // on the wall's line, on an edge between floor faces, beyond the floor's extent: the rays
   EXPECT_FALSE(raster.down_hit({0.1, 0.1}));
-  EXPECT_FALSE(raster.down_hit({1.1, 0.0}));
-  EXPECT_FALSE(raster.down_hit({-0.5, -0.5}));
-  // the open floor, the board below and the shelf above leaving it alone
+  EXPECT_FALSE(raster.down_hit({-0.5, -0.3}));
+  EXPECT_FALSE(raster.down_hit({-1.1, 0.0}));
+  // the open floor, above the board below (within the window) and under the shelf (beyond it)
   const std::optional<RasterHit> open = raster.down_hit({-0.6, 0.3});
   ASSERT_TRUE(open);
+  EXPECT_GE(open->face, 0);
   EXPECT_NEAR(open->z, 0.0, 1e-12);
-  // a window that reaches the shelf: nothing decides
+  // the mat, over the floor (the edges of the floor faces under it do not matter)
+  const std::optional<RasterHit> mat = raster.down_hit({0.8, 0.6});
+  ASSERT_TRUE(mat);
+  EXPECT_NEAR(mat->z, 0.005, 1e-12);
+  // a window that reaches the shelf: the shelf, first
   const SupportRaster tall = build_support_raster(V, F, plane, room.patch, 0.5, 200);
-  EXPECT_FALSE(tall.down_hit({-0.6, 0.3}));
-  EXPECT_EQ(tall.clean_cells(), 0);
+  const std::optional<RasterHit> shelf = tall.down_hit({-0.6, 0.3});
+  ASSERT_TRUE(shelf);
+  EXPECT_NEAR(shelf->z, 0.4, 1e-12);
 }
 
-TEST(SupportRaster, AFaceBelowThePatchIsMetOnlyAfterIt) {
-  // the board 10 mm below lies within the window but under the floor: it keeps no cell from
-  // deciding; raised 2 mm above the floor's lowest point, it does
-  Room room;
-  const MatX3d V = room.s.V();
-  const MatX3i F = room.s.F();
-  const SupportRaster below = build_support_raster(V, F, floor_plane(), room.patch, kWindow, 200);
-  EXPECT_TRUE(below.down_hit({-0.6, 0.3}));
-  Scene raised = room.s;
-  raised.quad(0.3, 1.2, 0.5, 1.4, 0.002);
-  const SupportRaster above =
-      build_support_raster(raised.V(), raised.F(), floor_plane(), room.patch, kWindow, 200);
-  EXPECT_FALSE(above.down_hit({-0.6, 0.3}));
-  EXPECT_TRUE(above.down_hit({-0.6, -0.3}));
+TEST(SupportRaster, AGapInTheSlabIsAMissAndACrowdedCellDecidesNothing) {
+  // two boards with a 10 cm gap between them, a pile of 20 small faces on one
+  Scene s;
+  const std::vector<int32_t> left = s.quad(0.0, 0.0, 0.45, 1.0, 0.0);
+  s.quad(0.55, 0.0, 1.0, 1.0, 0.0);
+  for (int k = 0; k < 20; ++k) {
+    s.quad(0.1, 0.1, 0.11, 0.11, 0.0002 * (k + 1));
+  }
+  const MatX3d V = s.V();
+  const MatX3i F = s.F();
+  const RayScene rays(V, F);
+  PlaneFrame plane;
+  plane.origin = Eigen::Vector3d(0.5, 0.5, 0.0);
+  const SupportRaster raster = build_support_raster(V, F, plane, {}, kWindow, 100);
+  const std::optional<RasterHit> gap = raster.down_hit({0.0, 0.0});
+  ASSERT_TRUE(gap);
+  EXPECT_EQ(gap->face, -1);
+  EXPECT_EQ(ray_answer(rays, plane, {0.0, 0.0}).face, -1);
+  EXPECT_FALSE(raster.down_hit({-0.395, -0.395}));
+  // with the left board's extent only, the gap lies off the grid
+  const SupportRaster narrow = build_support_raster(V, F, plane, left, kWindow, 100);
+  EXPECT_FALSE(narrow.down_hit({0.0, 0.0}));
+  EXPECT_TRUE(narrow.down_hit({-0.2, 0.0}));
 }
 
 TEST(SupportRaster, AFaceFarOffTheGridChangesNothing) {
@@ -147,11 +215,13 @@ TEST(SupportRaster, AFaceFarOffTheGridChangesNothing) {
   EXPECT_TRUE(raster.down_hit({-0.6, 0.3}));
 }
 
-TEST(SupportRaster, AnEmptyPatchDecidesNothing) {
-  const Room room;
-  const SupportRaster raster =
-      build_support_raster(room.s.V(), room.s.F(), floor_plane(), {}, kWindow);
-  EXPECT_FALSE(raster.down_hit({0, 0}));
+TEST(SupportRaster, NothingInTheSlabDecidesNothing) {
+  // no face within the window (and no extent given): an empty grid
+  Scene s;
+  s.quad(0, 0, 1, 1, 0.5);
+  PlaneFrame plane;
+  const SupportRaster raster = build_support_raster(s.V(), s.F(), plane, {}, kWindow);
+  EXPECT_FALSE(raster.down_hit({0.5, 0.5}));
   EXPECT_EQ(raster.clean_cells(), 0);
 }
 
