@@ -630,9 +630,16 @@ class CandidateRays {
 // (`slack`, metres: the rounding between this bound and the rays')
 bool may_stand(const std::vector<Eigen::Vector2d>& region, const Eigen::Vector2d& q_E, double t,
                const PlacementOptions& options, double slack) {
+  // (the margin a rest needs first, stopping at the first edge too near; then the tipping
+  // angle's, which needs the margin itself)
+  if (!convex_polygon_margin_at_least(region, q_E, options.min_margin - 1e-9 - slack)) {
+    return false;
+  }
+  if (t < 0) {
+    return true;
+  }
   const double bound = convex_polygon_margin(region, q_E) + slack;
-  return !(bound < options.min_margin - 1e-9 ||
-           (t >= 0 && std::atan2(bound, t) < options.min_tip_angle));
+  return !(bound < options.min_margin - 1e-9 || std::atan2(bound, t) < options.min_tip_angle);
 }
 
 // what the support test found: whether the candidate holds, resting or hanging, and its margin
@@ -1234,8 +1241,9 @@ std::vector<int32_t> contact_candidates(const PlacementModel& object,
       contacts.push_back(k.id);
     }
   }
+  const double min_facet_area = options.min_facet_ratio * object.largest_cluster_area();
   for (const Cluster& k : object.hull_facets()) {
-    if (k.area >= options.min_facet_ratio * object.largest_cluster_area()) {
+    if (k.area >= min_facet_area) {
       contacts.push_back(k.id);
     }
   }

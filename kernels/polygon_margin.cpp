@@ -64,4 +64,27 @@ double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon,
   return -nearest_edge;
 }
 
+bool convex_polygon_margin_at_least(const std::vector<Eigen::Vector2d>& polygon,
+                                    const Eigen::Vector2d& q, double m) {
+  // (a margin of 0 or less, or fewer than three corners: the whole measure)
+  const size_t n = polygon.size();
+  if (!(m > 0) || n < 3) {
+    return convex_polygon_margin(polygon, q) >= m;
+  }
+  // every edge's line at least m from q on its inner side
+  for (size_t k = 0; k < n; ++k) {
+    const Eigen::Vector2d& a = polygon[k];
+    const Eigen::Vector2d& b = polygon[k + 1 < n ? k + 1 : 0];
+    const Eigen::Vector2d ab = b - a;
+    const double len = ab.norm();
+    if (!(len > 0)) {
+      continue;
+    }
+    if (!((ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x())) / len >= m)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace plinth

@@ -11,4 +11,9 @@ namespace plinth {
 /// segment and of one a point (never positive); an empty one gives -infinity.
 double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& q);
 
+/// Whether convex_polygon_margin(polygon, q) >= m, sooner: for m > 0, q at least m inside every
+/// edge's line, stopping at the first edge that is not (the same arithmetic, the same answer).
+bool convex_polygon_margin_at_least(const std::vector<Eigen::Vector2d>& polygon,
+                                    const Eigen::Vector2d& q, double m);
+
 }  // namespace plinth

@@ -55,5 +55,29 @@ TEST(ConvexPolygonMargin, OutsideDistanceIsTheNearestOfAllEdges) {
   }
 }
 
+TEST(ConvexPolygonMargin, AtLeastAnswersAsTheMarginDoes) {
+  // on random hulls (and a segment, a point, nothing), points and thresholds of either sign:
+  // the same answer as comparing the margin itself
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int yes = 0, no = 0;
+  for (int i = 0; i < 300; ++i) {
+    std::vector<Eigen::Vector2d> points(size_t(i % 23));
+    for (Eigen::Vector2d& p : points) {
+      p = Eigen::Vector2d(u(rng), 0.5 * u(rng));
+    }
+    const std::vector<Eigen::Vector2d> hull = convex_hull_2d(points);
+    for (int j = 0; j < 20; ++j) {
+      const Eigen::Vector2d q(u(rng), 0.5 * u(rng));
+      const double m = 0.3 * u(rng);
+      const bool at_least = convex_polygon_margin_at_least(hull, q, m);
+      EXPECT_EQ(at_least, convex_polygon_margin(hull, q) >= m);
+      (at_least ? yes : no)++;
+    }
+  }
+  EXPECT_GT(yes, 300);
+  EXPECT_GT(no, 300);
+}
+
 }  // namespace
 }  // namespace plinth
