@@ -918,20 +918,30 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
 
   const double allowed_misses = options.inclusion_tolerance * double(n_object);
 
-  // the object's samples first, 32 at a time (boundary vertices lead, and miss first): a
-  // strict CV ⊂ CC or CV ⊂ NC ends as soon as too many have missed
+  // the object's samples, 32 at a time (boundary vertices lead, and miss first): a strict
+  // CV ⊂ CC or CV ⊂ NC ends as soon as too many have missed (false). First, unless the
+  // environment must lie within the object (CC ⊃ CV, NC ⊃ CV): then the environment grid below
+  // decides inclusion alone, sooner, and the object's samples wait for the lift
   int64_t object_misses = 0;
-  for (size_t begin = 0; begin < n_object; begin += 32) {
-    const size_t end = std::min(n_object, begin + 32);
-    rays.cast(begin, end);
-    for (size_t k = begin; k < end; ++k) {
-      object_misses += samples[k].on_env ? 0 : 1;
+  const auto cast_object_samples = [&] {
+    for (size_t begin = 0; begin < n_object; begin += 32) {
+      const size_t end = std::min(n_object, begin + 32);
+      rays.cast(begin, end);
+      for (size_t k = begin; k < end; ++k) {
+        object_misses += samples[k].on_env ? 0 : 1;
+      }
+      if (rule.object_in_env && double(object_misses) > allowed_misses) {
+        return false;
+      }
     }
-    if (rule.object_in_env && double(object_misses) > allowed_misses) {
-      out.rejected_by = PlacementTest::kInclusion;
-      return out;
-    }
+    return true;
+  };
+  const bool env_first = rule.env_in_object;
+  if (!env_first && !cast_object_samples()) {
+    out.rejected_by = PlacementTest::kInclusion;
+    return out;
   }
+  // (unused when the environment goes first: its rule asks nothing of the object's samples)
   const bool object_included = double(object_misses) <= allowed_misses;
 
   // the object's footprint in the environment cluster's rectangle axes
@@ -1006,6 +1016,10 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
         }
       }
     }
+  }
+
+  if (env_first) {
+    cast_object_samples();
   }
 
   // inclusion (Theorem 2): the environment within the object across the middle of the
