@@ -606,7 +606,6 @@ class CandidateRays {
          (facet_ || (X_WO_.linear() * object_.face_normal(face)).dot(-e_.n_M) >= cos_coplanar_));
   }
 
- private:
   const PlacementModel& object_;
   const PlacementModel& env_;
   const Cluster& o_;

@@ -18,6 +18,19 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   return (a + t * ab - q).norm();
 }
 
+// the signed distance from q to the line through edge [a, b] (positive on its left), in `left`;
+// false for an edge of zero length
+bool edge_line_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                        const Eigen::Vector2d& q, double& left) {
+  const Eigen::Vector2d ab = b - a;
+  const double len = ab.norm();
+  if (!(len > 0)) {
+    return false;
+  }
+  left = (ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x())) / len;
+  return true;
+}
+
 }  // namespace
 
 double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon,
@@ -36,14 +49,10 @@ double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon,
   bool inside = true;
   double nearest_line = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < n; ++k) {
-    const Eigen::Vector2d& a = polygon[k];
-    const Eigen::Vector2d& b = polygon[k + 1 < n ? k + 1 : 0];
-    const Eigen::Vector2d ab = b - a;
-    const double len = ab.norm();
-    if (!(len > 0)) {
+    double left;
+    if (!edge_line_distance(polygon[k], polygon[k + 1 < n ? k + 1 : 0], q, left)) {
       continue;
     }
-    const double left = (ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x())) / len;
     inside = inside && left >= 0;
     nearest_line = std::min(nearest_line, left);
   }
@@ -73,14 +82,8 @@ bool convex_polygon_margin_at_least(const std::vector<Eigen::Vector2d>& polygon,
   }
   // every edge's line at least m from q on its inner side
   for (size_t k = 0; k < n; ++k) {
-    const Eigen::Vector2d& a = polygon[k];
-    const Eigen::Vector2d& b = polygon[k + 1 < n ? k + 1 : 0];
-    const Eigen::Vector2d ab = b - a;
-    const double len = ab.norm();
-    if (!(len > 0)) {
-      continue;
-    }
-    if (!((ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x())) / len >= m)) {
+    double left;
+    if (edge_line_distance(polygon[k], polygon[k + 1 < n ? k + 1 : 0], q, left) && !(left >= m)) {
       return false;
     }
   }
