@@ -9,15 +9,6 @@ namespace plinth {
 
 namespace {
 
-// distance from q to the segment [a, b]
-double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                        const Eigen::Vector2d& q) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - q).norm();
-}
-
 // the signed distance from q to the line through edge [a, b] (positive on its left), in `left`;
 // false for an edge of zero length
 bool edge_line_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,

@@ -2,11 +2,11 @@
 #include "kernels/support_raster.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
 #include "kernels/cross_2d.h"
+#include "kernels/polygon_margin.h"
 
 namespace plinth {
 namespace {
@@ -29,14 +29,6 @@ bool overlaps(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::V
     }
   }
   return true;
-}
-
-// distance from q to the segment [a, a + e]
-double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& e,
-                        const Eigen::Vector2d& q) {
-  const double len2 = e.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((q - a).dot(e) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * e - q).norm();
 }
 
 }  // namespace
@@ -63,10 +55,8 @@ std::optional<RasterHit> SupportRaster::down_hit(const Eigen::Vector2d& uw) cons
     }
     // (seen edge-on: met only on its line)
     if (f.edge_on) {
-      const Eigen::Vector2d& p0 = f.m[0];
-      const Eigen::Vector2d &e1 = f.m[1], &e2 = f.m[2];
-      if (std::min({segment_distance(p0, e1, uw), segment_distance(p0 + e1, e2 - e1, uw),
-                    segment_distance(p0, e2, uw)}) <= kTol) {
+      if (std::min({segment_distance(f.m[0], f.m[1], uw), segment_distance(f.m[1], f.m[2], uw),
+                    segment_distance(f.m[2], f.m[0], uw)}) <= kTol) {
         return std::nullopt;
       }
       continue;
@@ -160,12 +150,17 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
     j1 = std::min(r.nw_ - 1, index(b.y(), r.nw_));
     return i0 <= i1 && j0 <= j1;
   };
-  // each cell a face overlaps, by `visit(cell)`
-  const auto for_cells = [&](const std::array<Eigen::Vector2d, 3>& corners,
-                             const Eigen::AlignedBox2d& box, auto visit) {
+  // each cell that face f overlaps seen along n, by `visit(cell)` (false: none)
+  const auto for_cells = [&](int32_t f, auto visit) {
+    const Eigen::Vector2d p0 = uwz[size_t(F(f, 0))].head<2>(), p1 = uwz[size_t(F(f, 1))].head<2>(),
+                          p2 = uwz[size_t(F(f, 2))].head<2>();
+    Eigen::AlignedBox2d box(p0);
+    box.extend(p1);
+    box.extend(p2);
     int i0, i1, j0, j1;
-    cell_range(box, i0, i1, j0, j1);
-    const Eigen::Vector2d &p0 = corners[0], &p1 = corners[1], &p2 = corners[2];
+    if (!cell_range(box, i0, i1, j0, j1)) {
+      return false;
+    }
     for (int i = i0; i <= i1; ++i) {
       for (int j = j0; j <= j1; ++j) {
         const Eigen::Vector2d lo = r.lo_ + r.cell_ * Eigen::Vector2d(i, j);
@@ -174,23 +169,21 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
         }
       }
     }
+    return true;
   };
 
   // the slab's faces over the grid, seen along n, and how many reach each cell
-  std::vector<Eigen::AlignedBox2d> boxes;
-  std::vector<std::array<Eigen::Vector2d, 3>> seen;
   std::vector<int32_t> count(cells, 0);
   for (const int32_t f : slab_faces) {
+    if (!for_cells(f, [&](size_t cell) { ++count[cell]; })) {
+      continue;
+    }
     const Eigen::Vector3d& a = uwz[size_t(F(f, 0))];
     const Eigen::Vector3d& b = uwz[size_t(F(f, 1))];
     const Eigen::Vector3d& c = uwz[size_t(F(f, 2))];
     Eigen::AlignedBox2d box(a.head<2>());
     box.extend(b.head<2>());
     box.extend(c.head<2>());
-    int i0, i1, j0, j1;
-    if (!cell_range(box, i0, i1, j0, j1)) {
-      continue;
-    }
     SupportRaster::Face face;
     face.id = f;
     face.z_max = std::max({a.z(), b.z(), c.z()});
@@ -198,9 +191,9 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
     const double d = cross_2d(e1, e2);
     face.edge_on = std::abs(d) <= 1e-12 * box.diagonal().squaredNorm();
     if (face.edge_on) {
-      face.m[0] = p0;
-      face.m[1] = e1;
-      face.m[2] = e2;
+      face.m[0] = a.head<2>();
+      face.m[1] = b.head<2>();
+      face.m[2] = c.head<2>();
       face.c.setZero();
       face.g.setZero();
       face.z0 = 0;
@@ -218,11 +211,7 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
         face.c[k] = -face.m[k].dot(corner[k]);
       }
     }
-    const std::array<Eigen::Vector2d, 3> corners = {a.head<2>(), b.head<2>(), c.head<2>()};
-    for_cells(corners, box, [&](size_t cell) { ++count[cell]; });
     r.faces_.push_back(face);
-    boxes.push_back(box);
-    seen.push_back(corners);
   }
 
   // the cells' lists (a crowded cell lists none, and decides nothing)
@@ -236,7 +225,7 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
   r.cell_faces_.resize(size_t(r.offsets_[cells]));
   std::vector<int32_t> fill(r.offsets_.begin(), r.offsets_.end() - 1);
   for (size_t k = 0; k < r.faces_.size(); ++k) {
-    for_cells(seen[k], boxes[k], [&](size_t cell) {
+    for_cells(r.faces_[k].id, [&](size_t cell) {
       if (r.clean_[cell]) {
         r.cell_faces_[size_t(fill[cell]++)] = int32_t(k);
       }

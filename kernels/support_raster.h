@@ -44,8 +44,8 @@ class SupportRaster {
                                             std::span<const int32_t>, double, int, int, double);
   // a face seen along the normal: its height as a linear function of the plane's coordinates
   // (z = g.uw + z0), the highest of its corners, and its edges' lines (the signed distance to
-  // edge k is m_k.uw + c_k, positive inside); seen edge-on (no inside), the corner p0 and the
-  // two edges e1, e2 from it instead
+  // edge k is m_k.uw + c_k, positive inside); seen edge-on (no inside), its three corners in m
+  // instead
   struct Face {
     int32_t id;
     bool edge_on;
