@@ -445,20 +445,36 @@ Eigen::Isometry3d candidate_pose(const Cluster& o, const Eigen::Vector3d& n_E, c
   return X_WO;
 }
 
-// the hull of the object's surface within half_width of contact candidate c's plane
-// (PlacementModel::slab_hull), posed at X_WO, in the environment cluster's coordinates,
-// counter-clockwise
-std::vector<Eigen::Vector2d> slab_region(const PlacementModel& object, int32_t c, const Cluster& e,
-                                         const Eigen::Isometry3d& X_WO, double half_width) {
-  const PlaneFrame plane_c = object.plane(c);
-  std::vector<Eigen::Vector2d> region;
-  for (const Eigen::Vector2d& uw : object.slab_hull(c, half_width)) {
-    const Eigen::Vector3d d =
-        X_WO * (plane_c.origin + uw.x() * plane_c.u + uw.y() * plane_c.w) - e.p_MC;
-    region.emplace_back(d.dot(e.u_M), d.dot(e.w_M));
+// the map from a contact candidate's plane coordinates (PlacementModel::plane) to the
+// environment cluster's, the object posed at X_WO: affine, as the pose lays the one plane on
+// the other
+struct PlaneToEnv {
+  Eigen::Vector2d origin, du, dw;  // where (0, 0) goes, and the images of the plane's u and w
+
+  PlaneToEnv(const PlaneFrame& plane, const Cluster& e, const Eigen::Isometry3d& X_WO) {
+    const Eigen::Vector3d d0 = X_WO * plane.origin - e.p_MC;
+    const Eigen::Vector3d u_W = X_WO.linear() * plane.u, w_W = X_WO.linear() * plane.w;
+    origin = Eigen::Vector2d(d0.dot(e.u_M), d0.dot(e.w_M));
+    du = Eigen::Vector2d(u_W.dot(e.u_M), u_W.dot(e.w_M));
+    dw = Eigen::Vector2d(w_W.dot(e.u_M), w_W.dot(e.w_M));
   }
+
+  Eigen::Vector2d operator()(const Eigen::Vector2d& uw) const {
+    return origin + uw.x() * du + uw.y() * dw;
+  }
+};
+
+// the hull of the object's surface within half_width of contact candidate c's plane
+// (PlacementModel::slab_hull), posed by `to_env`, in the environment cluster's coordinates,
+// counter-clockwise
+std::vector<Eigen::Vector2d> slab_region(const PlacementModel& object, int32_t c,
+                                         const PlaneToEnv& to_env, double half_width) {
+  const std::vector<Eigen::Vector2d>& hull = object.slab_hull(c, half_width);
   // (the object's plane faces the environment's: the hull turns the other way round there)
-  std::reverse(region.begin(), region.end());
+  std::vector<Eigen::Vector2d> region(hull.size());
+  for (size_t k = 0; k < hull.size(); ++k) {
+    region[hull.size() - 1 - k] = to_env(hull[k]);
+  }
   return region;
 }
 
@@ -872,8 +888,9 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   // stability, bounded before any ray (a hook is judged later): the support lies within the
   // object's surface near the common plane and within the environment's surface that counts
   // as its cluster's
+  const PlaneToEnv to_env(object.plane(c.object_cluster), e, X_WO);
   const std::vector<Eigen::Vector2d> region =
-      slab_region(object, c.object_cluster, e, X_WO, options.ray_window);
+      slab_region(object, c.object_cluster, to_env, options.ray_window);
   if (options.stability_bound && (t >= 0 || o.convexity == Convexity::kConvex)) {
     const std::vector<Eigen::Vector2d>* env_region = env.coplanar_hull(
         e.id, options.ray_window, options.coplanar_slab, std::cos(options.coplanar_angle));
@@ -891,15 +908,11 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   std::vector<RaySample>& samples = rays.samples;
   const std::vector<SurfaceSample>& object_samples = object.samples(c.object_cluster);
   samples.reserve(object_samples.size() + 256);
-  const PlaneFrame plane_O = object.plane(c.object_cluster);
   double sample_offset = 0;  // the samples' farthest offset beyond the cluster's plane
   for (const SurfaceSample& s : object_samples) {
     sample_offset = std::max(sample_offset, s.offset);
-    const Eigen::Vector3d p_W =
-        X_WO * (plane_O.origin + s.uw.x() * plane_O.u + s.uw.y() * plane_O.w);
-    const Eigen::Vector3d d = p_W - e.p_MC;
     RaySample r;
-    r.p_E = Eigen::Vector2d(d.dot(e.u_M), d.dot(e.w_M));
+    r.p_E = to_env(s.uw);
     r.from_object = true;
     // a cluster's samples are on the object; a hull facet's span gaps between the parts of the
     // object that touch its plane, so an upward ray finds where the object really is
@@ -986,23 +999,29 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     if (ga_lo <= ga_hi && gb_lo <= gb_hi) {
       const int na = std::clamp(int(std::ceil((ga_hi - ga_lo) / spacing)) + 1, 2, 16);
       const int nb = std::clamp(int(std::ceil((gb_hi - gb_lo) / spacing)) + 1, 2, 24);
-      // nodes a hair inside the range ends, by columns from the outside in (0, nb-1, 1, ...)
-      for (int jj = 0; jj < nb; ++jj) {
-        const int j = jj % 2 == 0 ? jj / 2 : nb - 1 - jj / 2;
-        for (int i = 0; i < na; ++i) {
+      // nodes [from, to) of the grid, a hair inside the range ends: node k in column k / na,
+      // the columns from the outside in (0, nb-1, 1, ...), row k % na
+      const size_t n_nodes = size_t(na) * size_t(nb);
+      const auto add_nodes = [&](size_t from, size_t to) {
+        for (size_t k = from; k < to; ++k) {
+          const int jj = int(k / size_t(na)), i = int(k % size_t(na));
+          const int j = jj % 2 == 0 ? jj / 2 : nb - 1 - jj / 2;
           add_env_sample(ga_lo + (i + 0.5) / na * (ga_hi - ga_lo),
                          gb_lo + (j + 0.5) / nb * (gb_hi - gb_lo));
         }
-      }
+      };
       if (!env_side) {
+        add_nodes(0, n_nodes);
         rays.cast(n_object, samples.size());
       } else {
         // farthest across first (the columns' order), where a too-wide environment shows; 32
-        // at a time, ending once more have missed than the tolerance allows of all of them
-        const double allowed = options.inclusion_tolerance * double(samples.size() - n_object);
+        // at a time, each batch's nodes placed when it is cast, ending once more have missed
+        // than the tolerance allows of all of them
+        const double allowed = options.inclusion_tolerance * double(n_nodes);
         int64_t misses = 0;
-        for (size_t begin = n_object; begin < samples.size(); begin += 32) {
-          const size_t end = std::min(samples.size(), begin + 32);
+        for (size_t begin = n_object; begin < n_object + n_nodes; begin += 32) {
+          const size_t end = std::min(n_object + n_nodes, begin + 32);
+          add_nodes(begin - n_object, end - n_object);
           rays.cast(begin, end);
           for (size_t k = begin; k < end; ++k) {
             const double a = (samples[k].p_E - rect.center).dot(A);

@@ -9,15 +9,23 @@ namespace plinth {
 
 namespace {
 
+// whether edge [a, b] is too short for its line to mean anything: its corners within rounding
+// of each other (the same point cut twice from two faces, a hull's near-duplicate corners), its
+// direction noise; such an edge is a corner
+bool degenerate_edge(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const double scale = a.cwiseAbs().maxCoeff() + b.cwiseAbs().maxCoeff();
+  return !((b - a).cwiseAbs().maxCoeff() > 1e-9 * scale);
+}
+
 // the signed distance from q to the line through edge [a, b] (positive on its left), in `left`;
-// false for an edge of zero length
+// false for a degenerate edge (no line)
 bool edge_line_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                         const Eigen::Vector2d& q, double& left) {
-  const Eigen::Vector2d ab = b - a;
-  const double len = ab.norm();
-  if (!(len > 0)) {
+  if (degenerate_edge(a, b)) {
     return false;
   }
+  const Eigen::Vector2d ab = b - a;
+  const double len = ab.norm();
   left = (ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x())) / len;
   return true;
 }
@@ -47,17 +55,19 @@ double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon,
     inside = inside && left >= 0;
     nearest_line = std::min(nearest_line, left);
   }
-  if (inside) {
+  // (no edge with a line: the polygon is a point within rounding)
+  if (inside && nearest_line < std::numeric_limits<double>::infinity()) {
     return nearest_line;
   }
   // outside: the nearest boundary point lies on an edge that has q on its outer side (at a
-  // corner, on at least one of the corner's two edges), so only those edges are measured
+  // corner, on at least one of the corner's two edges), so only those edges are measured, and
+  // the degenerate ones, whose side means nothing (each a corner's distance)
   double nearest_edge = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < n; ++k) {
     const Eigen::Vector2d& a = polygon[k];
     const Eigen::Vector2d& b = polygon[k + 1 < n ? k + 1 : 0];
     const Eigen::Vector2d ab = b - a;
-    if (ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x()) <= 0 && ab.squaredNorm() > 0) {
+    if (degenerate_edge(a, b) || ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x()) <= 0) {
       nearest_edge = std::min(nearest_edge, segment_distance(a, b, q));
     }
   }
@@ -71,14 +81,19 @@ bool convex_polygon_margin_at_least(const std::vector<Eigen::Vector2d>& polygon,
   if (!(m > 0) || n < 3) {
     return convex_polygon_margin(polygon, q) >= m;
   }
-  // every edge's line at least m from q on its inner side
+  // every edge's line at least m from q on its inner side (and some edge with a line: else the
+  // polygon is a point within rounding, no margin)
+  bool lined = false;
   for (size_t k = 0; k < n; ++k) {
     double left;
-    if (edge_line_distance(polygon[k], polygon[k + 1 < n ? k + 1 : 0], q, left) && !(left >= m)) {
-      return false;
+    if (edge_line_distance(polygon[k], polygon[k + 1 < n ? k + 1 : 0], q, left)) {
+      if (!(left >= m)) {
+        return false;
+      }
+      lined = true;
     }
   }
-  return true;
+  return lined;
 }
 
 }  // namespace plinth

@@ -18,7 +18,9 @@ inline double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& 
 
 /// Signed distance from q to the boundary of a convex polygon (corners counter-clockwise, as
 /// convex_hull_2d gives them): positive inside, negative outside. A polygon of two corners is a
-/// segment and of one a point (never positive); an empty one gives -infinity.
+/// segment and of one a point (never positive); an empty one gives -infinity. An edge whose
+/// corners lie within rounding of each other (1e-9 of their coordinates) is taken as a corner:
+/// its direction is noise, as where a hull keeps one point cut twice.
 double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& q);
 
 /// Whether convex_polygon_margin(polygon, q) >= m, sooner: for m > 0, q at least m inside every

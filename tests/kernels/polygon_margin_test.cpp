@@ -79,5 +79,22 @@ TEST(ConvexPolygonMargin, AtLeastAnswersAsTheMarginDoes) {
   EXPECT_GT(no, 300);
 }
 
+TEST(ConvexPolygonMargin, ANearDuplicateCornerIsACorner) {
+  // a hull of cut points can keep two corners a rounding apart (one point cut from two faces);
+  // the edge between them has no meaningful direction. Here it points across the square (from
+  // (1, 0) towards (0, 1)), so taken as a line it would put (0.8, 0.5) outside
+  const double eps = std::ldexp(1.0, -52);
+  const std::vector<Eigen::Vector2d> square = {{0, 0}, {1, 0}, {1 - eps, eps}, {1, 1}, {0, 1}};
+  EXPECT_NEAR(convex_polygon_margin(square, {0.8, 0.5}), 0.2, 1e-9);
+  EXPECT_TRUE(convex_polygon_margin_at_least(square, {0.8, 0.5}, 0.15));
+  EXPECT_FALSE(convex_polygon_margin_at_least(square, {0.8, 0.5}, 0.25));
+  // outside, beyond the near-duplicate corners: their distance
+  EXPECT_NEAR(convex_polygon_margin(square, {1.5, -0.5}), -std::sqrt(0.5), 1e-9);
+  // three corners within rounding of one another: a point, never a positive margin
+  const std::vector<Eigen::Vector2d> speck = {{1, 1}, {1 + 2 * eps, 1}, {1, 1 + 2 * eps}};
+  EXPECT_NEAR(convex_polygon_margin(speck, {1, 1.5}), -0.5, 1e-9);
+  EXPECT_FALSE(convex_polygon_margin_at_least(speck, {1, 1}, 1e-12));
+}
+
 }  // namespace
 }  // namespace plinth
