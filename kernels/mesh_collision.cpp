@@ -135,6 +135,48 @@ bool meshes_collide(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, const
 
 namespace {
 
+// whether some piece of b lies inside the convex hull `hull` (a tree with planes), given that
+// their surfaces are apart: each piece is then wholly inside or outside, so one vertex of each
+// piece near the hull tells (a plane left out for a sliver only lets more count as inside)
+bool piece_inside_hull(const CollisionMesh::Impl& hull, const Eigen::Isometry3d& X_WA,
+                       const CollisionMesh::Impl& b, const Eigen::Isometry3d& X_WB) {
+  const std::vector<Eigen::Vector4d>& planes = hull.planes;
+  const CollisionMesh::Impl::Piece& ball = hull.pieces.front();
+  const Eigen::Isometry3d X_AB = X_WA.inverse() * X_WB;
+  for (const CollisionMesh::Impl::Piece& piece : b.pieces) {
+    if ((X_AB * piece.center - ball.center).norm() > piece.radius + ball.radius) {
+      continue;
+    }
+    const Eigen::Vector3d p_A = X_AB * piece.vertex;
+    if (std::all_of(planes.begin(), planes.end(), [&](const Eigen::Vector4d& plane) {
+          return plane.head<3>().dot(p_A) <= plane.w();
+        })) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool meshes_collide_via_hull(const CollisionMesh& a, const CollisionMesh& a_hull,
+                             const Eigen::Isometry3d& X_WA, const CollisionMesh& b,
+                             const Eigen::Isometry3d& X_WB) {
+  if (a.impl_->triangles == 0 || b.impl_->triangles == 0) {
+    return false;
+  }
+  // apart from the hull's surface and outside its solid, b is apart from a, which lies within
+  // (asked when the hull is the smaller tree by half: else the hull's test is a's again)
+  if (a_hull.impl_->triangles > 0 && 2 * a_hull.impl_->triangles <= a.impl_->triangles &&
+      !a_hull.impl_->planes.empty() && !meshes_collide(a_hull, X_WA, b, X_WB) &&
+      !piece_inside_hull(*a_hull.impl_, X_WA, *b.impl_, X_WB)) {
+    return false;
+  }
+  return meshes_collide(a, X_WA, b, X_WB);
+}
+
+namespace {
+
 // the distance of two non-empty trees within the tolerance, the traversal pruning against
 // `upper` (an actual distance between the surfaces, or the largest double) from its start
 double tree_distance(const Bvh& a, const fcl::Transform3d& tf_a, const Bvh& b,
@@ -200,30 +242,11 @@ double mesh_distance_via_hull(const CollisionMesh& a, const CollisionMesh& a_hul
     lower = std::max(0.0, std::max(r - kHullAbsErr, r / (1 + kHullRelErr)));
   }
 
-  // the hull's distance bounds a's from below when no piece of b lies inside the hull: with
-  // the surfaces apart (lower > 0), each piece is wholly inside or outside, so one vertex of
-  // each piece near the hull tells
-  const std::vector<Eigen::Vector4d>& planes = a_hull.impl_->planes;
-  if (lower > 0 && !planes.empty() &&
-      upper - lower <= std::min(kDistanceAbsErr, kDistanceRelErr * lower)) {
-    const CollisionMesh::Impl::Piece& ball = a_hull.impl_->pieces.front();
-    const Eigen::Isometry3d X_AB = X_WA.inverse() * X_WB;
-    bool inside = false;
-    for (const CollisionMesh::Impl::Piece& piece : b.impl_->pieces) {
-      if ((X_AB * piece.center - ball.center).norm() > piece.radius + ball.radius) {
-        continue;
-      }
-      const Eigen::Vector3d p_A = X_AB * piece.vertex;
-      inside = std::all_of(planes.begin(), planes.end(), [&](const Eigen::Vector4d& plane) {
-        return plane.head<3>().dot(p_A) <= plane.w();
-      });
-      if (inside) {
-        break;
-      }
-    }
-    if (!inside) {
-      return upper;
-    }
+  // the hull's distance bounds a's from below when no piece of b lies inside the hull
+  if (lower > 0 && !a_hull.impl_->planes.empty() &&
+      upper - lower <= std::min(kDistanceAbsErr, kDistanceRelErr * lower) &&
+      !piece_inside_hull(*a_hull.impl_, X_WA, *b.impl_, X_WB)) {
+    return upper;
   }
 
   // the full query, pruning against the upper bound from the start

@@ -39,6 +39,9 @@ class CollisionMesh {
                              const Eigen::Isometry3d&);
   friend double mesh_distance(const CollisionMesh&, const Eigen::Isometry3d&, const CollisionMesh&,
                               const Eigen::Isometry3d&);
+  friend bool meshes_collide_via_hull(const CollisionMesh&, const CollisionMesh&,
+                                      const Eigen::Isometry3d&, const CollisionMesh&,
+                                      const Eigen::Isometry3d&);
   friend double mesh_distance_via_hull(const CollisionMesh&, const CollisionMesh&,
                                        const Eigen::Isometry3d&, const CollisionMesh&,
                                        const Eigen::Isometry3d&);
@@ -48,6 +51,15 @@ class CollisionMesh {
 /// only: a mesh wholly inside the other's solid does not collide).
 bool meshes_collide(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, const CollisionMesh& b,
                     const Eigen::Isometry3d& X_WB);
+
+/// meshes_collide, answered sooner through `a_hull` (as for mesh_distance_via_hull): when b
+/// meets neither the hull's surface nor its solid (no piece of b inside), it cannot meet a,
+/// which lies within; else the full test. The hull's tree is small, and its surface stays clear
+/// of a support the object only nearly touches, where a's own many triangles would each be
+/// tested. (A hull of more than half a's triangles, as a convex object's is, is not asked.)
+bool meshes_collide_via_hull(const CollisionMesh& a, const CollisionMesh& a_hull,
+                             const Eigen::Isometry3d& X_WA, const CollisionMesh& b,
+                             const Eigen::Isometry3d& X_WB);
 
 /// The smallest distance between the two posed surfaces, metres, within 2% or 0.5 mm (which
 /// lets the search prune); 0 when they intersect, infinity when either is empty.

@@ -137,5 +137,52 @@ TEST(MeshCollision, DistanceThroughTheHullKeepsTheTolerance) {
       mesh_distance_via_hull(none, hull, Eigen::Isometry3d::Identity(), small, shifted(5, 0, 0))));
 }
 
+TEST(MeshCollision, CollisionThroughTheHullAnswersAsTheFullTest) {
+  // the object: two unit cubes 2 apart, one mesh, and its hull; the other: a cube of side 0.5
+  MatX3d Vc;
+  MatX3i Fc;
+  test::unit_cube(Vc, Fc);
+  MatX3d V(16, 3);
+  V << Vc, Vc.rowwise() + Eigen::RowVector3d(3, 0, 0);
+  MatX3i F(24, 3);
+  F << Fc, Fc.array() + 8;
+  const CollisionMesh object(V, F);
+  const CollisionMesh hull(V, convex_hull_3d(V), CollisionMesh::ConvexHull{});
+  const MatX3d Vs = Vc * 0.5;
+  const CollisionMesh small(Vs, Fc);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  X_WO.translation() = Eigen::Vector3d(0.3, -2, 5);
+
+  // the small cube across the first cube's inner face, wholly inside the hull: it meets no
+  // hull triangle, yet meets the object (the hull's solid must be asked too)
+  Eigen::Isometry3d X_WS = X_WO;
+  X_WS.translate(Eigen::Vector3d(0.8, 0.25, 0.25));
+  EXPECT_TRUE(meshes_collide(object, X_WO, small, X_WS));
+  EXPECT_TRUE(meshes_collide_via_hull(object, hull, X_WO, small, X_WS));
+  // in the gap, clear of both cubes: no collision either way
+  X_WS = X_WO;
+  X_WS.translate(Eigen::Vector3d(1.6, 0.25, 0.25));
+  EXPECT_FALSE(meshes_collide_via_hull(object, hull, X_WO, small, X_WS));
+
+  // at random places in and around the hull: the same answer as the full test
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(-1, 5), uyz(-1, 2);
+  int hits = 0, misses = 0;
+  for (int i = 0; i < 400; ++i) {
+    X_WS = X_WO;
+    X_WS.translate(Eigen::Vector3d(ux(rng), uyz(rng), uyz(rng)));
+    const bool full = meshes_collide(object, X_WO, small, X_WS);
+    EXPECT_EQ(meshes_collide_via_hull(object, hull, X_WO, small, X_WS), full) << i;
+    (full ? hits : misses)++;
+  }
+  EXPECT_GT(hits, 40);
+  EXPECT_GT(misses, 40);
+  // no hull triangles: the plain test; no object: nothing collides
+  const CollisionMesh none(V, F, std::span<const int32_t>{});
+  EXPECT_TRUE(meshes_collide_via_hull(object, none, X_WO, small, X_WO));
+  EXPECT_FALSE(meshes_collide_via_hull(none, hull, X_WO, small, X_WO));
+}
+
 }  // namespace
 }  // namespace plinth
