@@ -93,7 +93,8 @@ int64_t SupportRaster::clean_cells() const {
 
 SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const PlaneFrame& plane,
                                    std::span<const int32_t> extent, double half_width,
-                                   int max_cells, int max_faces, double min_cell) {
+                                   int max_cells, int max_faces, double min_cell,
+                                   std::span<const Eigen::Vector2d> extent_points) {
   SupportRaster r;
   r.half_width_ = half_width;
   r.offsets_.assign(1, 0);
@@ -117,12 +118,15 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
     }
   }
 
-  // the grid over the extent's faces (or the slab's) seen along n
+  // the grid over the extent's faces (or the slab's) seen along n, and the extent's points
   Eigen::AlignedBox2d region;
   for (const int32_t f : extent.empty() ? std::span<const int32_t>(slab_faces) : extent) {
     for (int j = 0; j < 3; ++j) {
       region.extend(uwz[size_t(F(f, j))].head<2>());
     }
+  }
+  for (const Eigen::Vector2d& p : extent_points) {
+    region.extend(p);
   }
   if (region.isEmpty()) {
     return r;

@@ -41,7 +41,8 @@ class SupportRaster {
 
  private:
   friend SupportRaster build_support_raster(const MatX3d&, const MatX3i&, const PlaneFrame&,
-                                            std::span<const int32_t>, double, int, int, double);
+                                            std::span<const int32_t>, double, int, int, double,
+                                            std::span<const Eigen::Vector2d>);
   // a face seen along the normal: its height as a linear function of the plane's coordinates
   // (z = g.uw + z0), the highest of its corners, and its edges' lines (the signed distance to
   // edge k is m_k.uw + c_k, positive inside); seen edge-on (no inside), its three corners in m
@@ -73,10 +74,12 @@ inline constexpr double kRasterTolerance = 1e-5;
 /// and cells of at least min_cell metres (a finer grid costs more to build than a few queries
 /// save). Each cell lists every face of the mesh that overlaps it seen along the normal and
 /// reaches the slab within half_width of the plane (unless more than max_faces do: then it
-/// decides nothing). O(#F) plus the cells the faces cover, to build.
+/// decides nothing). O(#F) plus the cells the faces cover, to build. The region also covers
+/// `extent_points` (the plane's coordinates): where else queries will come.
 SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const PlaneFrame& plane,
                                    std::span<const int32_t> extent, double half_width,
                                    int max_cells = 1024, int max_faces = 16,
-                                   double min_cell = 0.005);
+                                   double min_cell = 0.005,
+                                   std::span<const Eigen::Vector2d> extent_points = {});
 
 }  // namespace plinth

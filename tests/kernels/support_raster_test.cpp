@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 #include <vector>
 
@@ -204,6 +205,19 @@ TEST(SupportRaster, AGapInTheSlabIsAMissAndACrowdedCellDecidesNothing) {
   const SupportRaster narrow = build_support_raster(V, F, plane, left, kWindow, 100);
   EXPECT_FALSE(narrow.down_hit({0.0, 0.0}));
   EXPECT_TRUE(narrow.down_hit({-0.2, 0.0}));
+  // ... unless the extent's points reach over it (as a cluster's bounding rectangle does):
+  // then the gap is a certain miss and the right board is met, as the rays find
+  const std::array<Eigen::Vector2d, 1> beyond = {Eigen::Vector2d(0.3, 0.1)};
+  const SupportRaster widened =
+      build_support_raster(V, F, plane, left, kWindow, 100, 16, 0.005, beyond);
+  const std::optional<RasterHit> over_gap = widened.down_hit({0.0, 0.0});
+  ASSERT_TRUE(over_gap);
+  EXPECT_EQ(over_gap->face, -1);
+  const std::optional<RasterHit> right = widened.down_hit({0.2, 0.05});
+  ASSERT_TRUE(right);
+  EXPECT_EQ(right->face, ray_answer(rays, plane, {0.2, 0.05}).face);
+  EXPECT_GE(right->face, 0);
+  EXPECT_FALSE(widened.down_hit({0.35, 0.05}));  // beyond the points: off the grid
 }
 
 TEST(SupportRaster, AFaceFarOffTheGridChangesNothing) {
