@@ -249,9 +249,17 @@ const SupportRaster* PlacementModel::support_raster(int32_t c, double half_width
   if (raster_half_width_.load() != half_width) {
     return nullptr;
   }
+  // (over the cluster's faces and its bounding rectangle, where the environment grids sample)
   std::call_once(raster_once_[size_t(c)], [&] {
+    const Cluster& k = clusters_.clusters[size_t(c)];
+    const Eigen::Vector2d a = 0.5 * k.rectangle.size.x() * k.rectangle.axis;
+    const Eigen::Vector2d b =
+        0.5 * k.rectangle.size.y() * Eigen::Vector2d(-k.rectangle.axis.y(), k.rectangle.axis.x());
+    const std::array<Eigen::Vector2d, 4> corners = {
+        k.rectangle.center - a - b, k.rectangle.center + a - b, k.rectangle.center + a + b,
+        k.rectangle.center - a + b};
     rasters_[size_t(c)] = std::make_unique<SupportRaster>(build_support_raster(
-        model_.mesh.V, model_.mesh.F, plane(c), clusters_.clusters[size_t(c)].faces, half_width));
+        model_.mesh.V, model_.mesh.F, plane(c), k.faces, half_width, 1024, 16, 0.005, corners));
   });
   return rasters_[size_t(c)].get();
 }
@@ -496,10 +504,11 @@ struct IndexRun {
 };
 
 // the ray samples of one candidate at X_WO: points of the common plane in the environment
-// cluster's coordinates, each cast down onto the environment and, where the object's surface
-// there is not known, up onto the object, within ray_window of the plane; `counter` counts the
-// rays cast. An upward ray can only meet the object's surface within the window, whose hull
-// on the plane is `slab_region`: outside that hull's box no upward ray is cast (it would miss)
+// cluster's coordinates, each cast down onto the environment and, where that met it and the
+// object's surface there is not known, up onto the object, within ray_window of the plane;
+// `counter` counts the rays cast. An upward ray can only meet the object's surface within the
+// window, whose hull on the plane is `slab_region`: outside that hull's box no upward ray is
+// cast (it would miss)
 class CandidateRays {
  public:
   CandidateRays(const PlacementModel& object, const PlacementModel& env, const Cluster& o,
@@ -546,48 +555,78 @@ class CandidateRays {
     return uw0_ + p_E.x() * du_ + p_E.y() * dw_;
   }
 
-  // rays for samples [begin, end): down onto the environment, and up onto the object for the
-  // samples whose object surface is not known (a cluster's own samples are on it)
+  // rays for samples [begin, end): down onto the environment, then up onto the object for the
+  // samples whose object surface is not known (a cluster's own samples are on it) and whose
+  // downward ray met the environment: every test asks of the object only where the
+  // environment is (the support, the lift, the inclusion counts)
   void cast(size_t begin, size_t end) { cast_each(IndexRun{begin, end}); }
 
   // the same for the samples indexed by `ks`, in their order
   template <class Indices>
   void cast_each(const Indices& ks) {
+    cast_down_each(ks);
+    cast_up_each(ks);
+  }
+
+  // the downward half: where the environment cluster's raster decides, without a ray (the first
+  // face down the common plane's normal, or none); else a ray
+  template <class Indices>
+  void cast_down_each(const Indices& ks) {
     const Eigen::Vector3d& n_E = e_.n_M;
     const double h = h_;
     down_.clear();
-    upward_.clear();
     for (const size_t k : ks) {
       RaySample& r = samples[k];
       const Eigen::Vector2d& p = r.p_E;
-      const Eigen::Vector3d p_W = e_.p_MC + p.x() * e_.u_M + p.y() * e_.w_M;
-      // (where the environment cluster's raster decides, without a ray: the first face down
-      // the common plane's normal, or none)
       const std::optional<RasterHit> known = env_raster_ ? env_raster_->down_hit(p) : std::nullopt;
       r.cast_down = !known;
       if (known) {
         classify_env(r, known->face, known->z);
       } else {
+        const Eigen::Vector3d p_W = e_.p_MC + p.x() * e_.u_M + p.y() * e_.w_M;
         down_.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
-      }
-      r.cast_up = !r.object_known && region_box_.contains(p);
-      if (r.cast_up) {
-        upward_.push_back({(X_OW_ * (p_W - h * n_E)).cast<float>(),
-                           (X_OW_.linear() * n_E).cast<float>(), float(2 * h)});
       }
     }
     down_hits_.resize(down_.size());
-    up_hits_.resize(upward_.size());
     env_.rays().intersect(down_, down_hits_);
-    object_.rays().intersect(upward_, up_hits_);
-    counter_ += int64_t(down_.size() + upward_.size());
-    size_t down = 0, u = 0;
+    counter_ += int64_t(down_.size());
+    size_t down = 0;
     for (const size_t k : ks) {
       RaySample& r = samples[k];
       if (r.cast_down) {
         const RayScene::BatchHit& dh = down_hits_[down++];
         classify_env(r, dh.face, h - double(dh.t));
       }
+    }
+  }
+
+  /// Whether sample r, cast down, still needs its upward ray: it met the environment, the
+  /// object's surface there is not known, and the object may be there.
+  bool needs_up(const RaySample& r) const {
+    return r.hit_env && !r.object_known && region_box_.contains(r.p_E);
+  }
+
+  // the upward half, for those of ks (cast down) that need it
+  template <class Indices>
+  void cast_up_each(const Indices& ks) {
+    const Eigen::Vector3d& n_E = e_.n_M;
+    const double h = h_;
+    upward_.clear();
+    for (const size_t k : ks) {
+      RaySample& r = samples[k];
+      r.cast_up = needs_up(r);
+      if (r.cast_up) {
+        const Eigen::Vector3d p_W = e_.p_MC + r.p_E.x() * e_.u_M + r.p_E.y() * e_.w_M;
+        upward_.push_back({(X_OW_ * (p_W - h * n_E)).cast<float>(),
+                           (X_OW_.linear() * n_E).cast<float>(), float(2 * h)});
+      }
+    }
+    up_hits_.resize(upward_.size());
+    object_.rays().intersect(upward_, up_hits_);
+    counter_ += int64_t(upward_.size());
+    size_t u = 0;
+    for (const size_t k : ks) {
+      RaySample& r = samples[k];
       if (r.cast_up) {
         const RayScene::BatchHit& uh = up_hits_[u++];
         classify_object(r, uh.face, -h + double(uh.t));
@@ -806,8 +845,8 @@ void finish(const PlacementModel& object, const PlacementModel& env, const Candi
   }
 
   // collision: the touching pose lifted by the margin
-  if (meshes_collide(
-          object.collision(),
+  if (meshes_collide_via_hull(
+          object.collision(), object.hull_collision(),
           [&] {
             Eigen::Isometry3d X = X_WO;
             X.translation() += (lift + options.lift_margin) * n_E;
@@ -1017,15 +1056,38 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
         // farthest across first (the columns' order), where a too-wide environment shows; 32
         // at a time, each batch's nodes placed when it is cast, ending once more have missed
         // than the tolerance allows of all of them
+        // (the misses only add up, so their order cannot change the answer: a node the object
+        // cannot reach counts as soon as it is cast down, and the upward rays of the others
+        // wait until the nodes cast down so far have not already settled it)
         const double allowed = options.inclusion_tolerance * double(n_nodes);
         int64_t misses = 0;
+        const auto missed = [&](size_t k) {
+          const double a = (samples[k].p_E - rect.center).dot(A);
+          return samples[k].on_env && !samples[k].on_object && a >= mid_lo && a <= mid_hi;
+        };
+        std::vector<size_t> waiting;  // nodes cast down whose upward rays wait
         for (size_t begin = n_object; begin < n_object + n_nodes; begin += 32) {
           const size_t end = std::min(n_object + n_nodes, begin + 32);
           add_nodes(begin - n_object, end - n_object);
-          rays.cast(begin, end);
+          rays.cast_down_each(IndexRun{begin, end});
           for (size_t k = begin; k < end; ++k) {
-            const double a = (samples[k].p_E - rect.center).dot(A);
-            misses += samples[k].on_env && !samples[k].on_object && a >= mid_lo && a <= mid_hi;
+            if (rays.needs_up(samples[k])) {
+              waiting.push_back(k);
+            } else {
+              misses += missed(k);
+            }
+          }
+          if (double(misses) > allowed) {
+            out.rejected_by = PlacementTest::kInclusion;
+            return out;
+          }
+        }
+        for (size_t begin = 0; begin < waiting.size(); begin += 32) {
+          const std::span<const size_t> batch = std::span<const size_t>(waiting).subspan(
+              begin, std::min<size_t>(32, waiting.size() - begin));
+          rays.cast_up_each(batch);
+          for (const size_t k : batch) {
+            misses += missed(k);
           }
           if (double(misses) > allowed) {
             out.rejected_by = PlacementTest::kInclusion;
