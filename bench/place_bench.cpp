@@ -3,7 +3,8 @@
 // table (all 102 parts, 94,916 triangles, one environment), warm: both models loaded, clustered
 // and prepared once. First feasible in rank order (the paper's planner) and every candidate
 // through every test (--all). Beside them, the ray throughput of the inclusion queries through
-// plinth's batches against raw rtcIntersect16 on random short rays over the same scene, the
+// plinth's batches (and as the search answers them, the support raster first) against raw
+// rtcIntersect16 on random short rays over the same scene, the
 // collision test (FCL) at the query's feasible poses, and the stability kernel (settle_support).
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
@@ -15,6 +16,7 @@
 #include "engine/placement.h"
 #include "kernels/mesh_collision.h"
 #include "kernels/settle_support.h"
+#include "kernels/support_raster.h"
 
 namespace plinth::bench {
 namespace {
@@ -71,13 +73,20 @@ void BM_Place(benchmark::State& state, bool all, bool clearance) {
       benchmark::Counter(double(state.iterations() * r.rays), benchmark::Counter::kIsRate);
 }
 
+// the table's cluster under the click
+const Cluster& table_cluster() {
+  const Scene& s = scene();
+  const RayScene::Closest at = s.kitchen->rays().closest_point(kClick, 0.02);
+  return s.kitchen->clusters()
+      .clusters[size_t(s.kitchen->clusters().face_cluster[size_t(at.face)])];
+}
+
 // the inclusion rays of every candidate at the click: each object contact cluster's samples,
 // posed as the search poses them, cast down at the table in batches of 32
 std::vector<RayScene::Ray> inclusion_rays() {
   const Scene& s = scene();
   const RayScene::Closest at = s.kitchen->rays().closest_point(kClick, 0.02);
-  const Cluster& e =
-      s.kitchen->clusters().clusters[size_t(s.kitchen->clusters().face_cluster[size_t(at.face)])];
+  const Cluster& e = table_cluster();
   std::vector<RayScene::Ray> rays;
   const double h = PlacementOptions{}.ray_window;
   for (const Cluster& o : s.mug->clusters().clusters) {
@@ -112,6 +121,64 @@ void BM_InclusionRays(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * int64_t(rays.size()));
   state.counters["rays"] = double(rays.size());
+}
+
+// the same downward queries answered as the search answers them: the table cluster's support
+// raster where it decides, Embree for the rest, in batches of 32. Counted: queries per second,
+// the share the raster decides, and any raster answer that is not the ray's (must be 0)
+void BM_InclusionQueries(benchmark::State& state) {
+  const Scene& s = scene();
+  const std::vector<RayScene::Ray> rays = inclusion_rays();
+  const Cluster& e = table_cluster();
+  const double h = PlacementOptions{}.ray_window;
+  const SupportRaster* raster = s.kitchen->support_raster(e.id, h);
+  if (raster == nullptr) {
+    state.SkipWithError("no support raster for the table's cluster");
+    return;
+  }
+  // each ray's point on the common plane, in the cluster's coordinates
+  std::vector<Eigen::Vector2d> uw;
+  for (const RayScene::Ray& r : rays) {
+    const Eigen::Vector3d d = r.origin.cast<double>() - h * e.n_M - e.p_MC;
+    uw.emplace_back(d.dot(e.u_M), d.dot(e.w_M));
+  }
+  const RayScene& kitchen = s.kitchen->rays();
+  // (checked once against the rays: the face met first, or none)
+  std::vector<RayScene::BatchHit> truth(rays.size());
+  kitchen.intersect(rays, truth);
+  int64_t decided = 0, disagree = 0;
+  for (size_t k = 0; k < rays.size(); ++k) {
+    if (const std::optional<RasterHit> known = raster->down_hit(uw[k])) {
+      ++decided;
+      disagree += known->face == truth[k].face ? 0 : 1;
+    }
+  }
+  std::vector<RayScene::Ray> left;
+  std::vector<RayScene::BatchHit> hits;
+  for (auto _ : state) {
+    int64_t met = 0;
+    for (size_t b = 0; b < rays.size(); b += 32) {
+      const size_t n = std::min<size_t>(32, rays.size() - b);
+      left.clear();
+      for (size_t k = b; k < b + n; ++k) {
+        if (const std::optional<RasterHit> known = raster->down_hit(uw[k])) {
+          met += known->face >= 0 ? 1 : 0;
+        } else {
+          left.push_back(rays[k]);
+        }
+      }
+      hits.resize(left.size());
+      kitchen.intersect(left, hits);
+      for (const RayScene::BatchHit& hit : hits) {
+        met += hit.face >= 0 ? 1 : 0;
+      }
+    }
+    benchmark::DoNotOptimize(met);
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(rays.size()));
+  state.counters["queries"] = double(rays.size());
+  state.counters["raster_share"] = double(decided) / double(rays.size());
+  state.counters["disagree"] = double(disagree);
 }
 
 // raw Embree on the very same inclusion rays: plinth's batching overhead is the difference
@@ -276,6 +343,9 @@ const bool registered = [] {
   benchmark::RegisterBenchmark("Collision/ycb_mug_on_tum_kitchen/feasible_poses", BM_Collision)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Rays/inclusion_batches/tum_kitchen", BM_InclusionRays)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Rays/inclusion_queries_raster_then_rays/tum_kitchen",
+                               BM_InclusionQueries)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Rays/raw_rtcIntersect16_same_rays/tum_kitchen",
                                BM_RawEmbree16SameRays)

@@ -43,6 +43,11 @@ std::optional<RasterHit> SupportRaster::down_hit(const Eigen::Vector2d& uw) cons
   if (!clean_[cell]) {
     return std::nullopt;
   }
+  // (a cell that one face covers alone: its height)
+  if (clean_[cell] == kSole) {
+    const Face& f = faces_[size_t(cell_faces_[size_t(offsets_[cell])])];
+    return RasterHit{f.id, f.g.dot(uw) + f.z0};
+  }
   // the highest face within the slab that holds uw well inside; near an edge, a side of the
   // slab or a face at the same height, the rays decide. (Faces wholly below the highest found
   // cannot be met first: with the cell's faces highest first, the search ends at them)
@@ -88,7 +93,7 @@ std::optional<RasterHit> SupportRaster::down_hit(const Eigen::Vector2d& uw) cons
 }
 
 int64_t SupportRaster::clean_cells() const {
-  return std::count(clean_.begin(), clean_.end(), uint8_t(1));
+  return std::count_if(clean_.begin(), clean_.end(), [](uint8_t c) { return c != 0; });
 }
 
 SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const PlaneFrame& plane,
@@ -242,6 +247,32 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
                 const double za = r.faces_[size_t(a)].z_max, zb = r.faces_[size_t(b)].z_max;
                 return za > zb || (za == zb && a < b);
               });
+  }
+  // the cells one face covers alone, well inside its edges and the slab at each of the cell's
+  // corners (so everywhere in it: both are linear; a nanometre more for the rounding of a
+  // point's cell): there, the lookup is that face's height (kSole)
+  const double inside = kRasterTolerance + 1e-9;
+  for (int i = 0; i < r.nu_; ++i) {
+    for (int j = 0; j < r.nw_; ++j) {
+      const size_t cell = size_t(i) * size_t(r.nw_) + size_t(j);
+      if (!r.clean_[cell] || r.offsets_[cell + 1] - r.offsets_[cell] != 1) {
+        continue;
+      }
+      const SupportRaster::Face& f = r.faces_[size_t(r.cell_faces_[size_t(r.offsets_[cell])])];
+      if (f.edge_on) {
+        continue;
+      }
+      bool covered = true;
+      for (int corner = 0; corner < 4 && covered; ++corner) {
+        const Eigen::Vector2d q = r.lo_ + r.cell_ * Eigen::Vector2d(i + corner % 2, j + corner / 2);
+        covered = std::min({f.m[0].dot(q) + f.c.x(), f.m[1].dot(q) + f.c.y(),
+                            f.m[2].dot(q) + f.c.z()}) >= inside &&
+                  std::abs(f.g.dot(q) + f.z0) <= half_width - inside;
+      }
+      if (covered) {
+        r.clean_[cell] = SupportRaster::kSole;
+      }
+    }
   }
   return r;
 }

@@ -60,7 +60,8 @@ class SupportRaster {
   double half_width_ = 0;
   int nu_ = 0, nw_ = 0;
   std::vector<int32_t> offsets_;  // nu * nw + 1, into cell_faces_ (each cell's highest first)
-  std::vector<uint8_t> clean_;    // nu * nw: the cell decides
+  std::vector<uint8_t> clean_;    // nu * nw: the cell decides (kSole: one face covers it)
+  static constexpr uint8_t kSole = 2;
   std::vector<int32_t> cell_faces_;
   std::vector<Face> faces_;
 };
