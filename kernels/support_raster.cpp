@@ -248,28 +248,29 @@ SupportRaster build_support_raster(const MatX3d& V, const MatX3i& F, const Plane
                 return za > zb || (za == zb && a < b);
               });
   }
-  // the cells one face covers alone, well inside its edges and the slab at each of the cell's
-  // corners (so everywhere in it: both are linear; a nanometre more for the rounding of a
-  // point's cell): there, the lookup is that face's height (kSole)
-  const double inside = kRasterTolerance + 1e-9;
+  // the cells one face covers alone, well inside its edges and the slab everywhere in them:
+  // at the cell's centre by the half-diagonal more (the edge distances change by at most that
+  // within the cell, the height by the gradient's length times it), and a nanometre for the
+  // rounding of a point's cell. There, the lookup is that face's height (kSole)
+  const double reach_in = 0.5 * std::sqrt(2.0) * r.cell_;
+  const double inside = kRasterTolerance + reach_in + 1e-9;
+  std::vector<double> slope(r.faces_.size());
+  for (size_t k = 0; k < r.faces_.size(); ++k) {
+    slope[k] = r.faces_[k].g.norm() * reach_in;
+  }
   for (int i = 0; i < r.nu_; ++i) {
     for (int j = 0; j < r.nw_; ++j) {
       const size_t cell = size_t(i) * size_t(r.nw_) + size_t(j);
       if (!r.clean_[cell] || r.offsets_[cell + 1] - r.offsets_[cell] != 1) {
         continue;
       }
-      const SupportRaster::Face& f = r.faces_[size_t(r.cell_faces_[size_t(r.offsets_[cell])])];
-      if (f.edge_on) {
-        continue;
-      }
-      bool covered = true;
-      for (int corner = 0; corner < 4 && covered; ++corner) {
-        const Eigen::Vector2d q = r.lo_ + r.cell_ * Eigen::Vector2d(i + corner % 2, j + corner / 2);
-        covered = std::min({f.m[0].dot(q) + f.c.x(), f.m[1].dot(q) + f.c.y(),
-                            f.m[2].dot(q) + f.c.z()}) >= inside &&
-                  std::abs(f.g.dot(q) + f.z0) <= half_width - inside;
-      }
-      if (covered) {
+      const size_t k = size_t(r.cell_faces_[size_t(r.offsets_[cell])]);
+      const SupportRaster::Face& f = r.faces_[k];
+      const Eigen::Vector2d q = r.lo_ + r.cell_ * Eigen::Vector2d(i + 0.5, j + 0.5);
+      if (!f.edge_on &&
+          std::min({f.m[0].dot(q) + f.c.x(), f.m[1].dot(q) + f.c.y(), f.m[2].dot(q) + f.c.z()}) >=
+              inside &&
+          std::abs(f.g.dot(q) + f.z0) + slope[k] <= half_width - kRasterTolerance - 1e-9) {
         r.clean_[cell] = SupportRaster::kSole;
       }
     }
