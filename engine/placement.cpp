@@ -15,6 +15,7 @@
 #include "kernels/convex_hull_3d.h"
 #include "kernels/face_adjacency.h"
 #include "kernels/face_components.h"
+#include "kernels/grid_cells.h"
 #include "kernels/parallel_for.h"
 #include "kernels/polygon_margin.h"
 #include "kernels/settle_support.h"
@@ -1036,8 +1037,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     const double gb_lo = env_side ? -half_b : std::max(b_lo, -half_b);
     const double gb_hi = env_side ? half_b : std::min(b_hi, half_b);
     if (ga_lo <= ga_hi && gb_lo <= gb_hi) {
-      const int na = std::clamp(int(std::ceil((ga_hi - ga_lo) / spacing)) + 1, 2, 16);
-      const int nb = std::clamp(int(std::ceil((gb_hi - gb_lo) / spacing)) + 1, 2, 24);
+      const int na = std::clamp(grid_cells(ga_hi - ga_lo, spacing) + 1, 2, 16);
+      const int nb = std::clamp(grid_cells(gb_hi - gb_lo, spacing) + 1, 2, 24);
       // nodes [from, to) of the grid, a hair inside the range ends: node k in column k / na,
       // the columns from the outside in (0, nb-1, 1, ...), row k % na
       const size_t n_nodes = size_t(na) * size_t(nb);
@@ -1174,8 +1175,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       // about 256 nodes, square cells of at least 1 mm: a thin bar gets a long row of them
       const double ra = fa_hi - fa_lo, rb = fb_hi - fb_lo;
       const double spacing = std::max({std::sqrt(ra * rb / 256.0), std::max(ra, rb) / 128.0, 1e-3});
-      const int na = std::clamp(int(std::ceil(ra / spacing)) + 1, 2, 129);
-      const int nb = std::clamp(int(std::ceil(rb / spacing)) + 1, 2, 129);
+      const int na = std::clamp(grid_cells(ra, spacing) + 1, 2, 129);
+      const int nb = std::clamp(grid_cells(rb, spacing) + 1, 2, 129);
       const size_t first = samples.size();
       for (int i = 0; i < na; ++i) {
         for (int j = 0; j < nb; ++j) {

@@ -41,6 +41,7 @@ set(PLINTH_TEST_SOURCES
   kernels/convex_hull_3d_test.cpp
   kernels/face_adjacency_test.cpp
   kernels/face_components_test.cpp
+  kernels/grid_cells_test.cpp
   kernels/grid_triangulation_test.cpp
   kernels/lzf_decompress_test.cpp
   kernels/mesh_collision_test.cpp

@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <cmath>
+
+namespace plinth {
+
+/// The cells of side `spacing` that a range of `length` needs: length / spacing rounded up, but
+/// a ratio within rounding (1e-9) of a whole number is that number. A square footprint's side
+/// over its own twelfth is 12 whichever way the division rounds, so a grid sized by it does not
+/// change with the last bit of a pose.
+inline int grid_cells(double length, double spacing) {
+  return int(std::ceil(length / spacing - 1e-9));
+}
+
+}  // namespace plinth
