@@ -468,8 +468,10 @@ struct PlaneToEnv {
     dw = Eigen::Vector2d(w_W.dot(e.u_M), w_W.dot(e.w_M));
   }
 
+  // (written out: Eigen's expression was left as an out-of-line loop)
   Eigen::Vector2d operator()(const Eigen::Vector2d& uw) const {
-    return origin + uw.x() * du + uw.y() * dw;
+    return Eigen::Vector2d(origin.x() + uw.x() * du.x() + uw.y() * dw.x(),
+                           origin.y() + uw.x() * du.y() + uw.y() * dw.y());
   }
 };
 
@@ -1177,41 +1179,37 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       const double spacing = std::max({std::sqrt(ra * rb / 256.0), std::max(ra, rb) / 128.0, 1e-3});
       const int na = std::clamp(grid_cells(ra, spacing) + 1, 2, 129);
       const int nb = std::clamp(grid_cells(rb, spacing) + 1, 2, 129);
-      const size_t first = samples.size();
-      for (int i = 0; i < na; ++i) {
-        for (int j = 0; j < nb; ++j) {
-          add_env_sample(fa_lo + (i + 0.5) / na * (fa_hi - fa_lo),
-                         fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo));
-        }
-      }
       // the nodes over the object's surface deeper than twice the coplanar slab beyond its
       // cluster's plane (the band mask, in the object cluster's plane coordinates: an affine map
-      // of the environment cluster's): there a part of the object that holds it off shows
-      // (level 0 of the casting order below; the others get 1 for now)
-      std::vector<uint8_t> level_of(size_t(na) * size_t(nb), 1);
+      // of the environment cluster's): there a part of the object that holds it off shows.
+      // Those are cast first (level 0), then the rest coarse to fine (every 4th node each way,
+      // then every 2nd, then the others): once the lift shows the candidate held off, no more
+      // rays (without the bound, all at once in the nodes' order). The nodes placed a hair
+      // inside the range ends, in rows of i, each given its level and counted
       const BandMask* band =
           options.held_off_bound
               ? object.band_mask(c.object_cluster, 2 * options.coplanar_slab, options.ray_window)
               : nullptr;
-      if (band != nullptr && band->marked_cells() > 0) {
-        for (size_t k = first; k < samples.size(); ++k) {
-          level_of[k - first] = band->marked(rays.object_plane_point(samples[k].p_E)) ? 0 : 1;
-        }
-      }
-      // cast those first, then the rest coarse to fine (every 4th node each way, then every
-      // 2nd, then the others): once the lift shows the candidate held off, no more rays
-      // (without the bound, all at once in the nodes' order). The nodes by level, counted then
-      // placed
+      const bool banded = band != nullptr && band->marked_cells() > 0;
       const int levels = options.held_off_bound ? 4 : 1;
       std::array<size_t, 5> level_start{};
+      std::vector<uint8_t> level_of(size_t(na) * size_t(nb));
+      std::vector<double> node_b(static_cast<size_t>(nb));
+      for (int j = 0; j < nb; ++j) {
+        node_b[size_t(j)] = fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo);
+      }
+      const size_t first = samples.size();
       for (int i = 0; i < na; ++i) {
+        const double node_a = fa_lo + (i + 0.5) / na * (fa_hi - fa_lo);
         for (int j = 0; j < nb; ++j) {
-          const size_t node = size_t(i) * size_t(nb) + size_t(j);
-          const int level = levels == 1 || level_of[node] == 0 ? 0
-                            : i % 4 == 0 && j % 4 == 0         ? 1
-                            : i % 2 == 0 && j % 2 == 0         ? 2
-                                                               : 3;
-          level_of[node] = uint8_t(level);
+          add_env_sample(node_a, node_b[size_t(j)]);
+          const int level =
+              levels == 1 || (banded && band->marked(rays.object_plane_point(samples.back().p_E)))
+                  ? 0
+              : i % 4 == 0 && j % 4 == 0 ? 1
+              : i % 2 == 0 && j % 2 == 0 ? 2
+                                         : 3;
+          level_of[size_t(i) * size_t(nb) + size_t(j)] = uint8_t(level);
           ++level_start[size_t(level) + 1];
         }
       }

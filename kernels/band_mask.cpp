@@ -9,15 +9,6 @@
 
 namespace plinth {
 
-bool BandMask::marked(const Eigen::Vector2d& uw) const {
-  const double fu = (uw.x() - lo_.x()) * inv_cell_, fw = (uw.y() - lo_.y()) * inv_cell_;
-  // (the comparisons also turn away NaN)
-  if (!(fu >= 0 && fw >= 0 && fu < double(nu_) && fw < double(nw_))) {
-    return false;
-  }
-  return marks_[size_t(int(fu)) * size_t(nw_) + size_t(int(fw))] != 0;
-}
-
 BandMask band_mask(const MatX3d& V, const MatX3i& F, const PlaneFrame& plane, double lo, double hi,
                    int max_cells) {
   BandMask mask;

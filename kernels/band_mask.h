@@ -20,7 +20,14 @@ class BandMask {
   BandMask() = default;
 
   /// Whether the cell holding uw (the plane's coordinates) is marked; false outside the box.
-  bool marked(const Eigen::Vector2d& uw) const;
+  bool marked(const Eigen::Vector2d& uw) const {
+    const double fu = (uw.x() - lo_.x()) * inv_cell_, fw = (uw.y() - lo_.y()) * inv_cell_;
+    // (the comparisons also turn away NaN)
+    if (!(fu >= 0 && fw >= 0 && fu < double(nu_) && fw < double(nw_))) {
+      return false;
+    }
+    return marks_[size_t(int(fu)) * size_t(nw_) + size_t(int(fw))] != 0;
+  }
 
   /// How many cells are marked.
   int64_t marked_cells() const { return marked_cells_; }

@@ -166,8 +166,9 @@ bool meshes_collide_via_hull(const CollisionMesh& a, const CollisionMesh& a_hull
     return false;
   }
   // apart from the hull's surface and outside its solid, b is apart from a, which lies within
-  // (asked when the hull is the smaller tree by half: else the hull's test is a's again)
-  if (a_hull.impl_->triangles > 0 && 2 * a_hull.impl_->triangles <= a.impl_->triangles &&
+  // (asked when the hull is the smaller tree by 4x: else the hull's test costs about as much as
+  // a's, and a second test follows whenever the hull meets b)
+  if (a_hull.impl_->triangles > 0 && 4 * a_hull.impl_->triangles <= a.impl_->triangles &&
       !a_hull.impl_->planes.empty() && !meshes_collide(a_hull, X_WA, b, X_WB) &&
       !piece_inside_hull(*a_hull.impl_, X_WA, *b.impl_, X_WB)) {
     return false;

@@ -56,7 +56,7 @@ bool meshes_collide(const CollisionMesh& a, const Eigen::Isometry3d& X_WA, const
 /// meets neither the hull's surface nor its solid (no piece of b inside), it cannot meet a,
 /// which lies within; else the full test. The hull's tree is small, and its surface stays clear
 /// of a support the object only nearly touches, where a's own many triangles would each be
-/// tested. (A hull of more than half a's triangles, as a convex object's is, is not asked.)
+/// tested. (A hull of more than a quarter of a's triangles, as a convex object's is, is not asked.)
 bool meshes_collide_via_hull(const CollisionMesh& a, const CollisionMesh& a_hull,
                              const Eigen::Isometry3d& X_WA, const CollisionMesh& b,
                              const Eigen::Isometry3d& X_WB);

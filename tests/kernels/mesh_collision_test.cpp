@@ -138,14 +138,24 @@ TEST(MeshCollision, DistanceThroughTheHullKeepsTheTolerance) {
 }
 
 TEST(MeshCollision, CollisionThroughTheHullAnswersAsTheFullTest) {
-  // the object: two unit cubes 2 apart, one mesh, and its hull; the other: a cube of side 0.5
+  // the object: two unit cubes 2 apart and 100 small upright triangles in the gap between them
+  // (so that its hull, the 4 x 1 x 1 box in 22 triangles, is under a quarter of its own), one
+  // mesh, and its hull; the other: a cube of side 0.5
   MatX3d Vc;
   MatX3i Fc;
   test::unit_cube(Vc, Fc);
-  MatX3d V(16, 3);
-  V << Vc, Vc.rowwise() + Eigen::RowVector3d(3, 0, 0);
-  MatX3i F(24, 3);
-  F << Fc, Fc.array() + 8;
+  constexpr int kFins = 100;
+  MatX3d V(16 + 3 * kFins, 3);
+  MatX3i F(24 + kFins, 3);
+  V.topRows(16) << Vc, Vc.rowwise() + Eigen::RowVector3d(3, 0, 0);
+  F.topRows(24) << Fc, Fc.array() + 8;
+  for (int k = 0; k < kFins; ++k) {
+    const double x = 2.0 + 0.005 * k;
+    V.row(16 + 3 * k) = Eigen::RowVector3d(x, 0.45, 0.45);
+    V.row(17 + 3 * k) = Eigen::RowVector3d(x, 0.55, 0.45);
+    V.row(18 + 3 * k) = Eigen::RowVector3d(x, 0.5, 0.55);
+    F.row(24 + k) = Eigen::RowVector3i(16 + 3 * k, 17 + 3 * k, 18 + 3 * k);
+  }
   const CollisionMesh object(V, F);
   const CollisionMesh hull(V, convex_hull_3d(V), CollisionMesh::ConvexHull{});
   const MatX3d Vs = Vc * 0.5;
@@ -160,10 +170,11 @@ TEST(MeshCollision, CollisionThroughTheHullAnswersAsTheFullTest) {
   X_WS.translate(Eigen::Vector3d(0.8, 0.25, 0.25));
   EXPECT_TRUE(meshes_collide(object, X_WO, small, X_WS));
   EXPECT_TRUE(meshes_collide_via_hull(object, hull, X_WO, small, X_WS));
-  // in the gap, clear of both cubes: no collision either way
+  // in the gap, clear of both cubes and of the fins: no collision either way
   X_WS = X_WO;
-  X_WS.translate(Eigen::Vector3d(1.6, 0.25, 0.25));
+  X_WS.translate(Eigen::Vector3d(1.2, 0.25, 0.25));
   EXPECT_FALSE(meshes_collide_via_hull(object, hull, X_WO, small, X_WS));
+  ASSERT_LE(4 * hull.triangles(), object.triangles());  // (so the hull is asked)
 
   // at random places in and around the hull: the same answer as the full test
   std::mt19937 rng(11);
