@@ -586,8 +586,8 @@ class CandidateRays {
       if (known) {
         classify_env(r, known->face, known->z);
       } else {
-        const Eigen::Vector3d p_W = e_.p_MC + p.x() * e_.u_M + p.y() * e_.w_M;
-        down_.push_back({(p_W + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
+        down_.push_back(
+            {(world_point(p) + h * n_E).cast<float>(), (-n_E).cast<float>(), float(2 * h)});
       }
     }
     down_hits_.resize(down_.size());
@@ -619,8 +619,7 @@ class CandidateRays {
       RaySample& r = samples[k];
       r.cast_up = needs_up(r);
       if (r.cast_up) {
-        const Eigen::Vector3d p_W = e_.p_MC + r.p_E.x() * e_.u_M + r.p_E.y() * e_.w_M;
-        upward_.push_back({(X_OW_ * (p_W - h * n_E)).cast<float>(),
+        upward_.push_back({(X_OW_ * (world_point(r.p_E) - h * n_E)).cast<float>(),
                            (X_OW_.linear() * n_E).cast<float>(), float(2 * h)});
       }
     }
@@ -638,6 +637,11 @@ class CandidateRays {
   }
 
  private:
+  // a point of the common plane (the environment cluster's coordinates) in the world
+  Eigen::Vector3d world_point(const Eigen::Vector2d& p) const {
+    return e_.p_MC + p.x() * e_.u_M + p.y() * e_.w_M;
+  }
+
   // what a sample's downward ray met (face -1: nothing) at height z: the environment cluster,
   // or a face coplanar with it
   void classify_env(RaySample& r, int32_t face, double z) const {
