@@ -44,33 +44,45 @@ double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon,
   if (n == 2) {
     return -segment_distance(polygon[0], polygon[1], q);
   }
-  // inside: every edge has q on its left; the margin is the nearest edge line's distance
-  bool inside = true;
-  double nearest_line = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < n; ++k) {
-    double left;
-    if (!edge_line_distance(polygon[k], polygon[k + 1 < n ? k + 1 : 0], q, left)) {
+  // inside: every edge has q on its left; the margin is the nearest edge line's distance, the
+  // edges compared by their squared distances (c² / |ab|², cross-multiplied: no root or
+  // division per edge), the nearest one's measured. An edge with q on its right: outside
+  bool inside = true, lined = false;
+  double best_c = 0, best_len2 = 1;
+  for (size_t k = 0; k < n && inside; ++k) {
+    const Eigen::Vector2d& a = polygon[k];
+    const Eigen::Vector2d& b = polygon[k + 1 < n ? k + 1 : 0];
+    if (degenerate_edge(a, b)) {
       continue;
     }
-    inside = inside && left >= 0;
-    nearest_line = std::min(nearest_line, left);
+    const Eigen::Vector2d ab = b - a;
+    const double c = ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x());
+    if (!(c >= 0)) {
+      inside = false;
+    } else if (const double len2 = ab.squaredNorm();
+               !lined || c * c * best_len2 < best_c * best_c * len2) {
+      best_c = c;
+      best_len2 = len2;
+      lined = true;
+    }
   }
   // (no edge with a line: the polygon is a point within rounding)
-  if (inside && nearest_line < std::numeric_limits<double>::infinity()) {
-    return nearest_line;
+  if (inside && lined) {
+    return best_c / std::sqrt(best_len2);
   }
   // outside: the nearest boundary point lies on an edge that has q on its outer side (at a
   // corner, on at least one of the corner's two edges), so only those edges are measured, and
-  // the degenerate ones, whose side means nothing (each a corner's distance)
-  double nearest_edge = std::numeric_limits<double>::infinity();
+  // the degenerate ones, whose side means nothing (each a corner's distance); squared, one root
+  double nearest_edge2 = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < n; ++k) {
     const Eigen::Vector2d& a = polygon[k];
     const Eigen::Vector2d& b = polygon[k + 1 < n ? k + 1 : 0];
     const Eigen::Vector2d ab = b - a;
     if (degenerate_edge(a, b) || ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x()) <= 0) {
-      nearest_edge = std::min(nearest_edge, segment_distance(a, b, q));
+      nearest_edge2 = std::min(nearest_edge2, segment_squared_distance(a, b, q));
     }
   }
+  const double nearest_edge = std::sqrt(nearest_edge2);
   return -nearest_edge;
 }
 

@@ -3,17 +3,24 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace plinth {
 
-/// Distance from q to the segment [a, b] (a point when a = b).
-inline double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                               const Eigen::Vector2d& q) {
+/// Squared distance from q to the segment [a, b] (a point when a = b).
+inline double segment_squared_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                       const Eigen::Vector2d& q) {
   const Eigen::Vector2d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - q).norm();
+  return (a + t * ab - q).squaredNorm();
+}
+
+/// Distance from q to the segment [a, b] (a point when a = b).
+inline double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                               const Eigen::Vector2d& q) {
+  return std::sqrt(segment_squared_distance(a, b, q));
 }
 
 /// Signed distance from q to the boundary of a convex polygon (corners counter-clockwise, as
