@@ -1062,10 +1062,9 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       } else {
         // farthest across first (the columns' order), where a too-wide environment shows; 32
         // at a time, each batch's nodes placed when it is cast, ending once more have missed
-        // than the tolerance allows of all of them
-        // (the misses only add up, so their order cannot change the answer: a node the object
-        // cannot reach counts as soon as it is cast down, and the upward rays of the others
-        // wait until the nodes cast down so far have not already settled it)
+        // than the tolerance allows of all of them. The misses only add up, so their order
+        // cannot change the answer: a node the object cannot reach counts as soon as it is cast
+        // down, and the upward rays of the others wait until those have not settled it
         const double allowed = options.inclusion_tolerance * double(n_nodes);
         int64_t misses = 0;
         const auto missed = [&](size_t k) {

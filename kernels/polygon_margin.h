@@ -31,7 +31,9 @@ inline double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& 
 double convex_polygon_margin(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& q);
 
 /// Whether convex_polygon_margin(polygon, q) >= m, sooner: for m > 0, q at least m inside every
-/// edge's line, stopping at the first edge that is not (the same arithmetic, the same answer).
+/// edge's line (each measured as c / |ab|, as the margin measures its nearest), stopping at the
+/// first edge that is not. The same answer, but where two edges' distances tie within rounding
+/// and m lies between them.
 bool convex_polygon_margin_at_least(const std::vector<Eigen::Vector2d>& polygon,
                                     const Eigen::Vector2d& q, double m);
 
