@@ -5,12 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <queue>
 
 #include "kernels/parallel_for.h"
+#include "kernels/radix_queue.h"
 #include "kernels/spatial_partition.h"
 #include "kernels/union_find.h"
 
@@ -249,16 +250,25 @@ class PairStates {
   size_t size_ = 0;
 };
 
+// a queue entry: a pair of faces (a, b) keyed by a lower bound of its clusters' merge cost,
+// ordered by cost, then a, then b
 struct Entry {
   double cost;
   int32_t a, b;
-  bool operator>(const Entry& o) const {
-    if (cost != o.cost) {
-      return cost > o.cost;
-    }
-    return a != o.a ? a > o.a : b > o.b;
-  }
 };
+
+// an entry as a radix key: a non-negative double's bits order as the double does (a NaN, which
+// no sane mesh makes, goes last as infinity)
+RadixKey key_of(const Entry& e) {
+  const double cost = std::isnan(e.cost) ? std::numeric_limits<double>::infinity() : e.cost;
+  return {cost > 0 ? std::bit_cast<uint64_t>(cost) : 0,
+          (uint64_t(uint32_t(e.a)) << 32) | uint32_t(e.b)};
+}
+
+// the entry of a radix key
+Entry entry_of(const RadixKey& k) {
+  return {std::bit_cast<double>(k.hi), int32_t(uint32_t(k.lo >> 32)), int32_t(uint32_t(k.lo))};
+}
 
 }  // namespace
 
@@ -583,16 +593,19 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   auto run = [&](const std::vector<std::pair<int32_t, int32_t>>& pairs, Stats& st) {
     // the queue: each pair keyed by a lower bound of its merge cost, against the clusters as
     // they are now
-    std::vector<Entry> entries;
+    std::vector<RadixKey> entries;
     entries.reserve(pairs.size());
     for (const auto& [f, g] : pairs) {
       const int32_t a = find(f), b = find(g);
       if (a != b) {
-        entries.push_back({cost_lower_bound(clusters[size_t(a)], clusters[size_t(b)]), f, g});
+        entries.push_back(
+            key_of({cost_lower_bound(clusters[size_t(a)], clusters[size_t(b)]), f, g}));
       }
     }
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue(std::greater<Entry>(),
-                                                                              std::move(entries));
+    // (monotone: a pair goes back in only at a key above the one just taken)
+    RadixQueue queue;
+    queue.assign(entries);
+    auto top_cost = [&] { return std::bit_cast<double>(queue.top().hi); };
 
     // refused and re-keyed pairs, with both clusters' versions then: the same pair is met
     // again through each dual edge of a shared border, and needs neither a fit while refused
@@ -601,8 +614,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
 
     // merge cheapest first, re-keying stale entries
     while (!queue.empty()) {
-      const Entry e = queue.top();
-      queue.pop();
+      const Entry e = entry_of(queue.pop());
       ++st.queue_pops;
       const int32_t a = find(e.a);
       const int32_t b = find(e.b);
@@ -620,7 +632,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
                   {versions(lo_id, hi_id), std::numeric_limits<double>::infinity()});
       };
       auto requeue = [&](double key) {
-        queue.push({key, lo_id, hi_id});
+        queue.push(key_of({key, lo_id, hi_id}));
         known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), key});
       };
       Cluster& A = clusters[size_t(lo_id)];
@@ -630,7 +642,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       // queue's top; the full plane fit waits until the entry is really next
       if (!queue.empty()) {
         const double lb = cost_lower_bound(A, B);
-        if (lb > e.cost && lb > queue.top().cost) {
+        if (lb > e.cost && lb > top_cost()) {
           requeue(lb);
           continue;
         }
@@ -639,7 +651,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       ++st.fits;
       // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
       // (every other entry's true cost is at least its key, so this one is still the cheapest)
-      if (m.cost > e.cost && !queue.empty() && m.cost > queue.top().cost) {
+      if (m.cost > e.cost && !queue.empty() && m.cost > top_cost()) {
         requeue(m.cost);
         continue;
       }

@@ -63,6 +63,7 @@ set(PLINTH_TEST_SOURCES
   kernels/union_find_test.cpp
   kernels/polygon_margin_test.cpp
   kernels/polygon_triangulation_test.cpp
+  kernels/radix_queue_test.cpp
   kernels/weld_vertices_test.cpp
 )
 

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "kernels/radix_queue.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <queue>
+#include <random>
+
+namespace plinth {
+namespace {
+
+// a random workload of the clustering's kind: keys in, then pops, each followed now and then by
+// pushes of keys above the one just popped; a binary heap gives the order the queue must match
+TEST(RadixQueue, PopsInTheOrderOfABinaryHeapUnderMonotonePushes) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<RadixKey> keys;
+    // few distinct high words, so many keys tie on hi and are ordered by lo
+    const uint64_t spread = trial % 2 ? 16 : uint64_t(1) << 62;
+    for (int i = 0; i < 2000; ++i) {
+      keys.push_back({rng() % spread, rng() % 64});
+    }
+    RadixQueue queue;
+    queue.assign(keys);
+    std::priority_queue<RadixKey, std::vector<RadixKey>,
+                        decltype([](auto& a, auto& b) { return b < a; })>
+        heap(keys.begin(), keys.end());
+    int pops = 0;
+    while (!heap.empty()) {
+      ASSERT_FALSE(queue.empty());
+      ASSERT_EQ(queue.top(), heap.top()) << "trial " << trial << ", pop " << pops;
+      const RadixKey k = queue.pop();
+      ASSERT_EQ(k, heap.top());
+      heap.pop();
+      ++pops;
+      // pushes at or above the popped key: equal, same hi, or higher hi
+      for (uint64_t n = rng() % 3; n > 0; --n) {
+        RadixKey up = k;
+        switch (rng() % 3) {
+          case 0:
+            break;
+          case 1:
+            up.lo += rng() % 1000;
+            break;
+          default:
+            up.hi += 1 + rng() % spread;
+            up.lo = rng();
+        }
+        if (pops < 10000) {
+          queue.push(up);
+          heap.push(up);
+        }
+      }
+    }
+    EXPECT_TRUE(queue.empty());
+    EXPECT_GE(pops, 2000);
+  }
+}
+
+TEST(RadixQueue, TheLargestKeysComeOutLast) {
+  RadixQueue queue;
+  const uint64_t top = ~uint64_t(0);
+  queue.assign({{top, top}, {0, 1}, {top, 0}, {1, 0}});
+  EXPECT_EQ(queue.pop(), (RadixKey{0, 1}));
+  EXPECT_EQ(queue.pop(), (RadixKey{1, 0}));
+  queue.push({top, 5});
+  EXPECT_EQ(queue.pop(), (RadixKey{top, 0}));
+  EXPECT_EQ(queue.pop(), (RadixKey{top, 5}));
+  EXPECT_EQ(queue.pop(), (RadixKey{top, top}));
+  EXPECT_TRUE(queue.empty());
+}
+
+}  // namespace
+}  // namespace plinth
