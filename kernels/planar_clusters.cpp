@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "kernels/planar_clusters.h"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -95,6 +97,64 @@ void select_normals(const Eigen::Vector3d* ns, int n, const Eigen::Vector3d& nor
   }
 }
 
+// summed area moments about their centroid: what a merge's queue key and its plane fit need
+struct Moments {
+  double area;
+  Eigen::Vector3d centroid;  // ∫ p dA / area (zero without area)
+  Eigen::Matrix3d C;         // covariance about the centroid, ∫ (p - c)(p - c)ᵀ dA / area
+  Eigen::Vector3d ns;        // Σ A_f n_f
+  double t, q, d;            // C's invariants: trace, sum of principal 2x2 minors, determinant
+};
+
+Moments moments_of(double area, const Eigen::Vector3d& m1, const Eigen::Matrix3d& m2,
+                   const Eigen::Vector3d& ns) {
+  Moments M;
+  M.area = area;
+  M.ns = ns;
+  if (area <= 0) {
+    M.centroid.setZero();
+    M.C.setZero();
+    M.t = M.q = M.d = 0;
+    return M;
+  }
+  const double inv_area = 1.0 / area;
+  M.centroid = m1 * inv_area;
+  M.C = m2 * inv_area - M.centroid * M.centroid.transpose();
+  const Eigen::Matrix3d& C = M.C;
+  M.t = C.trace();
+  M.q = C(0, 0) * C(1, 1) - C(0, 1) * C(0, 1) + C(0, 0) * C(2, 2) - C(0, 2) * C(0, 2) +
+        C(1, 1) * C(2, 2) - C(1, 2) * C(1, 2);
+  M.d = C.determinant();
+  return M;
+}
+
+// the smallest eigenvalue of a covariance, from below: Newton on the characteristic cubic from
+// any x0 at or below it rises monotonically to it (the cubic is convex and decreasing left of
+// its smallest root), so every iterate is a lower bound; at most `steps` steps, fewer once a
+// step makes no progress
+double smallest_eigenvalue_from_below(const Moments& M, double x0, int steps) {
+  double x = x0;
+  for (int i = 0; i < steps; ++i) {
+    const double p = ((-x + M.t) * x - M.q) * x + M.d;  // det(C - x I)
+    const double dp = (-3 * x + 2 * M.t) * x - M.q;
+    if (p <= 0 || dp >= 0) {
+      break;  // at (or, numerically, past) the root
+    }
+    const double next = x - p / dp;
+    if (!(next > x)) {
+      break;
+    }
+    x = next;
+  }
+  return std::max(0.0, x);
+}
+
+// the merge cost of moments for a smallest eigenvalue lambda of their covariance:
+// area-weighted squared distance to the plane over thickness², plus the normal spread
+double cost_of(const Moments& M, double lambda, double inv_t2) {
+  return lambda * M.area * inv_t2 + std::max(0.0, M.area - M.ns.norm());
+}
+
 // the fitted plane of some moments
 struct Fit {
   Eigen::Vector3d normal;
@@ -103,27 +163,41 @@ struct Fit {
   double cost;
 };
 
-Fit fit(double area, const Eigen::Vector3d& m1, const Eigen::Matrix3d& m2,
-        const Eigen::Vector3d& ns, double inv_t2) {
+// the plane of moments M: the covariance's smallest eigenvalue by Newton from x0 (a lower bound
+// of it), its eigenvector as the kernel of C - λI, the largest cross product of two of its rows;
+// the normal faces the way the faces' normals sum to
+Fit fit(const Moments& M, double x0, double inv_t2) {
   Fit f;
-  if (area <= 0) {
-    f.normal = ns.norm() > 0 ? Eigen::Vector3d(ns.normalized()) : Eigen::Vector3d::UnitZ();
+  if (M.area <= 0) {
+    f.normal = M.ns.norm() > 0 ? Eigen::Vector3d(M.ns.normalized()) : Eigen::Vector3d::UnitZ();
     f.centroid = Eigen::Vector3d::Zero();
     f.variance = 0;
     f.cost = 0;
     return f;
   }
-  // covariance about the centroid; its smallest eigenvector is the plane's normal
-  f.centroid = m1 / area;
-  const Eigen::Matrix3d C = m2 / area - f.centroid * f.centroid.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(C);
-  f.normal = eig.eigenvectors().col(0).normalized();
-  if (f.normal.dot(ns) < 0) {
+  f.centroid = M.centroid;
+  const double lambda = smallest_eigenvalue_from_below(M, x0, 32);
+  const Eigen::Matrix3d K = M.C - lambda * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d r0 = K.row(0), r1 = K.row(1), r2 = K.row(2);
+  const std::array<Eigen::Vector3d, 3> kernels = {r0.cross(r1), r0.cross(r2), r1.cross(r2)};
+  size_t best = 0;
+  for (size_t k = 1; k < 3; ++k) {
+    if (kernels[k].squaredNorm() > kernels[best].squaredNorm()) {
+      best = k;
+    }
+  }
+  const double n2 = kernels[best].squaredNorm();
+  if (n2 > 0 && std::isfinite(n2)) {
+    f.normal = kernels[best] / std::sqrt(n2);
+  } else {
+    // C - λI of rank below 2 (no single plane: an isotropic or degenerate spread)
+    f.normal = M.ns.norm() > 0 ? Eigen::Vector3d(M.ns.normalized()) : Eigen::Vector3d::UnitZ();
+  }
+  if (f.normal.dot(M.ns) < 0) {
     f.normal = -f.normal;
   }
-  f.variance = std::max(0.0, eig.eigenvalues()[0]);
-  f.cost = f.variance * area * inv_t2 + std::max(0.0, area - ns.norm());
+  f.variance = lambda;
+  f.cost = cost_of(M, lambda, inv_t2);
   return f;
 }
 
@@ -161,26 +235,6 @@ void set_plane(Cluster& X, const Fit& m, double lo, double hi, double radius, An
   X.sin_h = half.s;
 }
 
-// smallest eigenvalue of a symmetric positive semi-definite 3x3 matrix, from below: Newton on
-// the characteristic cubic from 0 rises monotonically to it (the cubic is convex and decreasing
-// left of its smallest root), so every iterate is a lower bound
-double smallest_eigenvalue_lower_bound(const Eigen::Matrix3d& C) {
-  const double t = C.trace();
-  const double q = C(0, 0) * C(1, 1) - C(0, 1) * C(0, 1) + C(0, 0) * C(2, 2) - C(0, 2) * C(0, 2) +
-                   C(1, 1) * C(2, 2) - C(1, 2) * C(1, 2);
-  const double d = C.determinant();
-  double x = 0;
-  for (int i = 0; i < 4; ++i) {
-    const double p = ((-x + t) * x - q) * x + d;  // det(C - x I)
-    const double dp = (-3 * x + 2 * t) * x - q;
-    if (p <= 0 || dp >= 0) {
-      break;  // at (or, numerically, past) the root
-    }
-    x -= p / dp;
-  }
-  return std::max(0.0, x);
-}
-
 // what the merging knows of a cluster pair: both clusters' versions when it last looked, and
 // the key the pair then went back into the queue at (infinity: refused)
 struct PairState {
@@ -189,7 +243,8 @@ struct PairState {
 };
 
 // pair states by pair key (lower id << 32 | higher id, never 0: the ids differ), open
-// addressing with linear probing: the merging looks one up at every queue pop
+// addressing with linear probing, each key beside its state (one cache line a probe): the
+// merging looks one up at every queue pop
 class PairStates {
  public:
   explicit PairStates(size_t expected) {
@@ -197,17 +252,16 @@ class PairStates {
     while (capacity < 2 * expected) {
       capacity *= 2;
     }
-    keys_.assign(capacity, 0);
-    states_.resize(capacity);
+    slots_.assign(capacity, {});
   }
 
   // the state of a pair, or null
   const PairState* find(uint64_t key) const {
-    for (size_t i = slot(key);; i = (i + 1) & (keys_.size() - 1)) {
-      if (keys_[i] == key) {
-        return &states_[i];
+    for (size_t i = slot(key);; i = (i + 1) & (slots_.size() - 1)) {
+      if (slots_[i].key == key) {
+        return &slots_[i].state;
       }
-      if (keys_[i] == 0) {
+      if (slots_[i].key == 0) {
         return nullptr;
       }
     }
@@ -215,38 +269,39 @@ class PairStates {
 
   // set the state of a pair
   void set(uint64_t key, const PairState& state) {
-    if (2 * (size_ + 1) > keys_.size()) {
+    if (2 * (size_ + 1) > slots_.size()) {
       grow();
     }
     size_t i = slot(key);
-    while (keys_[i] != 0 && keys_[i] != key) {
-      i = (i + 1) & (keys_.size() - 1);
+    while (slots_[i].key != 0 && slots_[i].key != key) {
+      i = (i + 1) & (slots_.size() - 1);
     }
-    if (keys_[i] == 0) {
-      keys_[i] = key;
+    if (slots_[i].key == 0) {
+      slots_[i].key = key;
       ++size_;
     }
-    states_[i] = state;
+    slots_[i].state = state;
   }
 
  private:
+  struct Slot {
+    uint64_t key = 0;
+    PairState state;
+  };
   size_t slot(uint64_t key) const {
-    return size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & (keys_.size() - 1);
+    return size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & (slots_.size() - 1);
   }
   void grow() {
-    std::vector<uint64_t> keys = std::move(keys_);
-    std::vector<PairState> states = std::move(states_);
-    keys_.assign(2 * keys.size(), 0);
-    states_.assign(2 * keys.size(), {});
+    std::vector<Slot> slots = std::move(slots_);
+    slots_.assign(2 * slots.size(), {});
     size_ = 0;
-    for (size_t i = 0; i < keys.size(); ++i) {
-      if (keys[i] != 0) {
-        set(keys[i], states[i]);
+    for (const Slot& s : slots) {
+      if (s.key != 0) {
+        set(s.key, s.state);
       }
     }
   }
-  std::vector<uint64_t> keys_;
-  std::vector<PairState> states_;
+  std::vector<Slot> slots_;
   size_t size_ = 0;
 };
 
@@ -347,19 +402,14 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     c.head = c.tail = f;
   };
   auto find = [&](int32_t x) { return sets.find(x); };
-  auto merged_fit = [&](const Cluster& A, const Cluster& B) {
-    return fit(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns, inv_t2);
+  auto merged = [&](const Cluster& A, const Cluster& B) {
+    return moments_of(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns);
   };
-  // a lower bound of the merge's cost without the eigen problem (queue keys need no more)
-  auto cost_lower_bound = [&](const Cluster& A, const Cluster& B) {
-    const double area = A.area + B.area;
-    if (area <= 0) {
-      return 0.0;
-    }
-    const Eigen::Vector3d c0 = (A.m1 + B.m1) / area;
-    const Eigen::Matrix3d C = (A.m2 + B.m2) / area - c0 * c0.transpose();
-    return smallest_eigenvalue_lower_bound(C) * area * inv_t2 +
-           std::max(0.0, area - (A.ns + B.ns).norm());
+  // a lower bound of the merge's cost from 3 Newton steps (queue keys need no more), and the
+  // eigenvalue bound it came from
+  auto cost_lower_bound = [&](const Moments& M, double& lambda) {
+    lambda = smallest_eigenvalue_from_below(M, 0.0, 3);
+    return cost_of(M, lambda, inv_t2);
   };
 
   // scan members: the exact slab interval and radius about (n, c), and the largest face angle
@@ -457,7 +507,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
             m2 += f_m2;
             ns += f_ns;
           }
-          const Fit m = fit(area, m1, m2, ns, inv_t2);
+          const Fit m = fit(moments_of(area, m1, m2, ns), 0.0, inv_t2);
           // its exact slab, radius and largest face angle about the fitted plane, and the
           // extreme vertices and farthest face normals (the lowest (cos, face) pairs), as a
           // merge would keep them
@@ -595,11 +645,12 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     // they are now
     std::vector<RadixKey> entries;
     entries.reserve(pairs.size());
+    double lambda;
     for (const auto& [f, g] : pairs) {
       const int32_t a = find(f), b = find(g);
       if (a != b) {
-        entries.push_back(
-            key_of({cost_lower_bound(clusters[size_t(a)], clusters[size_t(b)]), f, g}));
+        entries.push_back(key_of(
+            {cost_lower_bound(merged(clusters[size_t(a)], clusters[size_t(b)]), lambda), f, g}));
       }
     }
     // (monotone: a pair goes back in only at a key above the one just taken)
@@ -610,7 +661,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     // refused and re-keyed pairs, with both clusters' versions then: the same pair is met
     // again through each dual edge of a shared border, and needs neither a fit while refused
     // nor another entry while one with a higher key waits for it, until one side has grown
-    PairStates known(pairs.size() / 4);
+    PairStates known(pairs.size());
 
     // merge cheapest first, re-keying stale entries
     while (!queue.empty()) {
@@ -640,14 +691,17 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
 
       // a stale key is re-keyed with a cheap lower bound of the cost while that exceeds the
       // queue's top; the full plane fit waits until the entry is really next
+      const Moments M = merged(A, B);
+      double lambda_lb = 0;
       if (!queue.empty()) {
-        const double lb = cost_lower_bound(A, B);
+        const double lb = cost_lower_bound(M, lambda_lb);
         if (lb > e.cost && lb > top_cost()) {
           requeue(lb);
           continue;
         }
       }
-      const Fit m = merged_fit(A, B);
+      // (Newton goes on from the bound to the eigenvalue)
+      const Fit m = fit(M, lambda_lb, inv_t2);
       ++st.fits;
       // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
       // (every other entry's true cost is at least its key, so this one is still the cheapest)
