@@ -18,7 +18,7 @@ namespace plinth {
 
 /// Bump when planar_clusters can give other clusters for the same input: entries of another
 /// version are stale and rebuilt.
-inline constexpr uint32_t kPlanarClustersVersion = 4;  // 2: parallel parts; 3: coplanar pre-pass; 4: planes by Newton
+inline constexpr uint32_t kPlanarClustersVersion = 5;  // 2: parallel parts; 3: coplanar pre-pass; 4: planes by Newton; 5: sampled part splits
 
 /// Bump when convex_decomposition can give other pieces for the same input.
 inline constexpr uint32_t kConvexDecompositionVersion = 1;

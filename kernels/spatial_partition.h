@@ -8,10 +8,12 @@
 
 namespace plinth {
 
-/// Split points into `parts` spatially compact groups of (nearly) equal size: recursive median
-/// splits along the longest side of each group's bounding box (a k-d tree's top levels).
-/// Deterministic for the same input; the two halves of each split are made in parallel.
-/// parts: a power of two >= 1.
+/// Split points into `parts` spatially compact groups of (nearly) equal size: the top levels of
+/// a k-d tree, each split at the median along the longest side of its group's bounding box. The
+/// splits are chosen on a sample (every stride-th point, about 2,048 a part; all points when
+/// there are fewer), then every point goes down the tree, in parallel: the groups are equal
+/// to within the sample's error (a few percent), exactly equal when all points are
+/// sampled. Deterministic for the same input. parts: a power of two >= 1.
 ///
 /// P: #P by 3 points. Returns #P part ids in [0, parts).
 std::vector<int32_t> spatial_partition(const MatX3d& P, int parts);
