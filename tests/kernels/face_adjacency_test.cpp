@@ -2,9 +2,11 @@
 #include "kernels/face_adjacency.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <map>
+#include <random>
 #include <set>
 
 #include "tests/kernels/test_meshes.h"
@@ -48,26 +50,10 @@ TEST(FaceAdjacency, FinIsMarkedNonManifold) {
   EXPECT_EQ(n0, (std::vector<int32_t>{1, 2}));
 }
 
-TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
-  // a 20 x 20 grid of quads split into triangles, with a few faces repeating a vertex
-  const int n = 20;
-  MatX3d V = MatX3d::Zero((n + 1) * (n + 1), 3);
-  std::vector<Eigen::Vector3i> tris;
-  for (int r = 0; r < n; ++r) {
-    for (int c = 0; c < n; ++c) {
-      const int a = r * (n + 1) + c;
-      tris.emplace_back(a, a + 1, a + n + 2);
-      tris.emplace_back(a, a + n + 2, a + n + 1);
-    }
-  }
-  tris.emplace_back(5, 5, 6);  // the lower vertex repeated
-  tris.emplace_back(7, 8, 8);  // the higher vertex repeated
-  MatX3i F(int(tris.size()), 3);
-  for (size_t t = 0; t < tris.size(); ++t) {
-    F.row(int(t)) = tris[t].transpose();
-  }
-  const FaceAdjacency adj = face_adjacency(F, V.rows());
-
+// adj against a reference built from a map of every undirected edge to its faces: the edges
+// in (lower, higher) vertex order with their faces, each side's edge, and each face's
+// neighbours, ascending with the edge they are reached across
+void expect_matches_edge_map(const MatX3i& F, const FaceAdjacency& adj) {
   // reference: every undirected edge and its faces, from a map
   std::map<std::pair<int, int>, std::set<int>> ref;
   for (int f = 0; f < F.rows(); ++f) {
@@ -104,19 +90,19 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
   }
   // each face's neighbours: ascending, each across an edge of both, and all the faces that
   // share an edge with it
-  for (int f = 0; f < F.rows(); ++f) {
-    std::set<std::pair<int, int>> expected;  // (neighbour, edge)
-    for (size_t e2 = 0; e2 < adj.num_edges(); ++e2) {
-      const auto first = adj.edge_faces.begin() + adj.edge_face_offsets[e2];
-      const auto last = adj.edge_faces.begin() + adj.edge_face_offsets[e2 + 1];
-      if (std::find(first, last, f) != last) {
-        for (auto g = first; g != last; ++g) {
-          if (*g != f) {
-            expected.insert({*g, int(e2)});
-          }
+  std::vector<std::set<std::pair<int, int>>> expected_of(size_t(F.rows()));  // (neighbour, edge)
+  for (size_t e2 = 0; e2 < adj.num_edges(); ++e2) {
+    for (int64_t q = adj.edge_face_offsets[e2]; q < adj.edge_face_offsets[e2 + 1]; ++q) {
+      for (int64_t r = adj.edge_face_offsets[e2]; r < adj.edge_face_offsets[e2 + 1]; ++r) {
+        if (q != r) {
+          expected_of[size_t(adj.edge_faces[size_t(q)])].insert(
+              {adj.edge_faces[size_t(r)], int(e2)});
         }
       }
     }
+  }
+  for (int f = 0; f < F.rows(); ++f) {
+    const std::set<std::pair<int, int>>& expected = expected_of[size_t(f)];
     std::vector<std::pair<int, int>> got;
     for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
          ++q) {
@@ -127,6 +113,63 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
     EXPECT_EQ(got_set, expected) << "face " << f;
     EXPECT_EQ(got.size(), expected.size()) << "face " << f;
   }
+}
+
+TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
+  // a 20 x 20 grid of quads split into triangles, with a few faces repeating a vertex
+  const int n = 20;
+  MatX3d V = MatX3d::Zero((n + 1) * (n + 1), 3);
+  std::vector<Eigen::Vector3i> tris;
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      const int a = r * (n + 1) + c;
+      tris.emplace_back(a, a + 1, a + n + 2);
+      tris.emplace_back(a, a + n + 2, a + n + 1);
+    }
+  }
+  tris.emplace_back(5, 5, 6);  // the lower vertex repeated
+  tris.emplace_back(7, 8, 8);  // the higher vertex repeated
+  MatX3i F(int(tris.size()), 3);
+  for (size_t t = 0; t < tris.size(); ++t) {
+    F.row(int(t)) = tris[t].transpose();
+  }
+  expect_matches_edge_map(F, face_adjacency(F, V.rows()));
+}
+
+TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeSoupForAnyThreadCount) {
+  // 40,000 random faces on 3,000 vertices: edges of one to many faces, faces repeating a
+  // vertex and faces listed twice; enough faces for the vertex walk to run in ranges at once
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> vertex(0, 2999);
+  const int nf = 40000;
+  MatX3i F(nf, 3);
+  for (int f = 0; f < nf; ++f) {
+    const int a = vertex(rng);
+    // neighbours of a (so edges repeat), now and then a repeated vertex
+    const int b = (a + 1 + int(rng() % 5)) % 3000;
+    const int c = rng() % 50 == 0 ? b : (a + 2 + int(rng() % 7)) % 3000;
+    F.row(f) << a, b, c;
+    if (f > 0 && rng() % 100 == 0) {
+      F.row(f) = F.row(f - 1);
+    }
+  }
+  const FaceAdjacency two = face_adjacency(F, 3000);
+  expect_matches_edge_map(F, two);
+  int64_t many = 0;
+  for (size_t e = 0; e < two.num_edges(); ++e) {
+    many += two.edge_valence(e) >= 3 ? 1 : 0;
+  }
+  EXPECT_GT(many, 1000);  // the soup has non-manifold edges to spare
+  // one thread walks the vertices in one range: the same arrays
+  tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  const FaceAdjacency one = face_adjacency(F, 3000);
+  EXPECT_EQ(one.edge_vertices, two.edge_vertices);
+  EXPECT_EQ(one.edge_face_offsets, two.edge_face_offsets);
+  EXPECT_EQ(one.edge_faces, two.edge_faces);
+  EXPECT_EQ(one.face_edges, two.face_edges);
+  EXPECT_EQ(one.neighbor_offsets, two.neighbor_offsets);
+  EXPECT_EQ(one.neighbors, two.neighbors);
+  EXPECT_EQ(one.neighbor_edges, two.neighbor_edges);
 }
 
 }  // namespace
