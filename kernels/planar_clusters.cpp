@@ -349,21 +349,25 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     V.rowwise() -= o;
   }
 
-  // the unit normal of each face (zero for a face of zero area), in parallel
+  // the unit normal and the area of each face (zero normal for a face of zero area), in
+  // parallel
   std::vector<Eigen::Vector3d> face_normal(static_cast<size_t>(nf));
+  std::vector<double> face_area(static_cast<size_t>(nf));
   parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
       const Eigen::Vector3d cross = (b - a).cross(d - a);
+      const double length = cross.norm();
+      face_area[size_t(f)] = 0.5 * length;
       face_normal[size_t(f)] =
-          0.5 * cross.norm() > 0 ? Eigen::Vector3d(cross.normalized()) : Eigen::Vector3d::Zero();
+          0.5 * length > 0 ? Eigen::Vector3d(cross / length) : Eigen::Vector3d::Zero();
     }
   });
   // the exact area moments of face f's triangle: area, ∫ p dA, ∫ p pᵀ dA, A n
   auto face_moments = [&](int32_t f, double& area, Eigen::Vector3d& m1, Eigen::Matrix3d& m2,
                           Eigen::Vector3d& ns) {
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
-    area = 0.5 * (b - a).cross(d - a).norm();
+    area = face_area[size_t(f)];
     const Eigen::Vector3d s = a + b + d;
     m1 = area * s / 3.0;
     m2 = area / 12.0 *
@@ -388,8 +392,8 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     c.cos_h = 1;
     c.sin_h = 0;
     c.has_normals = has_normal;
-    c.radius =
-        std::max({(a - c.centroid).norm(), (b - c.centroid).norm(), (d - c.centroid).norm()});
+    c.radius = std::sqrt(std::max({(a - c.centroid).squaredNorm(), (b - c.centroid).squaredNorm(),
+                                   (d - c.centroid).squaredNorm()}));
     // a face without a plane of its own bounds its slab by the radius
     c.lo = has_normal ? 0.0 : -c.radius;
     c.hi = has_normal ? 0.0 : c.radius;
@@ -412,16 +416,17 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     return cost_of(M, lambda, inv_t2);
   };
 
-  // scan members: the exact slab interval and radius about (n, c), and the largest face angle
+  // scan members: the exact slab interval and squared radius about (n, c), and the largest
+  // face angle
   auto scan = [&](const Cluster& X, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double& lo,
-                  double& hi, double& radius, double& min_cos) {
+                  double& hi, double& radius2, double& min_cos) {
     for (int32_t f = X.head; f >= 0; f = next[size_t(f)]) {
       for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3d p = V.row(F(f, k)).transpose() - c;
         const double h = n.dot(p);
         lo = std::min(lo, h);
         hi = std::max(hi, h);
-        radius = std::max(radius, p.norm());
+        radius2 = std::max(radius2, p.squaredNorm());
       }
       const Eigen::Vector3d& n_f = face_normal[size_t(f)];
       if (n_f.x() != 0 || n_f.y() != 0 || n_f.z() != 0) {  // (zero: a face of zero area)
@@ -511,7 +516,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
           // its exact slab, radius and largest face angle about the fitted plane, and the
           // extreme vertices and farthest face normals (the lowest (cos, face) pairs), as a
           // merge would keep them
-          double lo = 0, hi = 0, radius = 0, min_cos = 1;
+          double lo = 0, hi = 0, radius2 = 0, min_cos = 1;
           ExtremePoints extremes(m.normal);
           std::array<std::pair<double, int32_t>, 4> far;
           size_t n_far = 0;
@@ -521,7 +526,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
               const double h = m.normal.dot(p - m.centroid);
               lo = std::min(lo, h);
               hi = std::max(hi, h);
-              radius = std::max(radius, (p - m.centroid).norm());
+              radius2 = std::max(radius2, (p - m.centroid).squaredNorm());
               extremes.add(p, F(f, k));
             }
             const std::pair<double, int32_t> c{m.normal.dot(face_normal[size_t(f)]), f};
@@ -551,7 +556,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
           P.m1 = m1;
           P.m2 = m2;
           P.ns = ns;
-          set_plane(P, m, lo, hi, radius,
+          set_plane(P, m, lo, hi, std::sqrt(radius2),
                     {min_cos, std::sqrt(std::max(0.0, 1 - min_cos * min_cos))});
           P.has_normals = true;
           P.head = r;
@@ -609,6 +614,9 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   std::vector<std::vector<std::pair<int32_t, int32_t>>> inside(static_cast<size_t>(num_parts));
   std::vector<std::vector<std::pair<int32_t, int32_t>>> border(static_cast<size_t>(num_parts));
   parallel_for(0, num_parts, [&](int p) {
+    // (a closed mesh has 1.5 edges a face)
+    inside[size_t(p)].reserve(
+        size_t(3 * (part_offsets[size_t(p) + 1] - part_offsets[size_t(p)]) / 2));
     for (int64_t i = part_offsets[size_t(p)]; i < part_offsets[size_t(p) + 1]; ++i) {
       const int32_t f = part_faces[size_t(i)];
       for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
@@ -772,16 +780,16 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       // undecided by the bounds: scan the members for the exact values
       if (hi - lo > options.thickness || angle_bound.c < cos_max_angle) {
         ++st.exact_checks;
-        double e_lo = 0, e_hi = 0, e_radius = 0, e_cos = 1;
-        scan(A, m.normal, m.centroid, e_lo, e_hi, e_radius, e_cos);
-        scan(B, m.normal, m.centroid, e_lo, e_hi, e_radius, e_cos);
+        double e_lo = 0, e_hi = 0, e_radius2 = 0, e_cos = 1;
+        scan(A, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos);
+        scan(B, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos);
         if (e_hi - e_lo > options.thickness || e_cos < cos_max_angle) {
           refuse();
           continue;
         }
         lo = e_lo;
         hi = e_hi;
-        radius = e_radius;
+        radius = std::sqrt(e_radius2);
         half = {e_cos, std::sqrt(std::max(0.0, 1 - e_cos * e_cos))};
       }
 
