@@ -190,64 +190,115 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
     }
   }
 
-  // dual graph, in parallel over faces: each face's neighbours are the other faces of its
-  // distinct edges, sorted (with their edges, by insertion: a face has few) so the graph does
-  // not depend on edge order
-  auto face_distinct_edges = [&](int64_t f, std::array<int32_t, 3>& edges) {
-    int n = 0;
-    for (int k = 0; k < 3; ++k) {
-      const int32_t e = adj.face_edges[size_t(3 * f + k)];
-      if (e >= 0 && (n == 0 || edges[0] != e) && (n < 2 || edges[1] != e)) {
-        edges[size_t(n++)] = e;
+  if (ranges > 1) {
+    // dual graph, in parallel over faces: each face's neighbours are the other faces of its
+    // distinct edges, sorted (with their edges, by insertion: a face has few) so the graph does
+    // not depend on edge order; the same arrays as the serial pass over the edges below, which
+    // is faster on one thread (it reads the edges in order)
+    auto face_distinct_edges = [&](int64_t f, std::array<int32_t, 3>& edges) {
+      int n = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int32_t e = adj.face_edges[size_t(3 * f + k)];
+        if (e >= 0 && (n == 0 || edges[0] != e) && (n < 2 || edges[1] != e)) {
+          edges[size_t(n++)] = e;
+        }
       }
+      return n;
+    };
+    adj.neighbor_offsets.assign(static_cast<size_t>(nf + 1), 0);
+    parallel_for_ranges(int64_t(0), nf, int64_t(8192), [&](const IndexRange<int64_t>& range) {
+      for (int64_t f = range.begin(); f < range.end(); ++f) {
+        std::array<int32_t, 3> edges;
+        const int n = face_distinct_edges(f, edges);
+        int64_t count = 0;
+        for (int k = 0; k < n; ++k) {
+          count += adj.edge_valence(size_t(edges[size_t(k)])) - 1;
+        }
+        adj.neighbor_offsets[size_t(f + 1)] = count;
+      }
+    });
+    for (int64_t f = 0; f < nf; ++f) {
+      adj.neighbor_offsets[size_t(f + 1)] += adj.neighbor_offsets[size_t(f)];
     }
-    return n;
-  };
+    adj.neighbors.resize(static_cast<size_t>(adj.neighbor_offsets.back()));
+    adj.neighbor_edges.resize(adj.neighbors.size());
+    parallel_for_ranges(int64_t(0), nf, int64_t(4096), [&](const IndexRange<int64_t>& range) {
+      for (int64_t f = range.begin(); f < range.end(); ++f) {
+        std::array<int32_t, 3> edges;
+        const int n = face_distinct_edges(f, edges);
+        const size_t lo = size_t(adj.neighbor_offsets[size_t(f)]);
+        size_t fill = lo;
+        for (int k = 0; k < n; ++k) {
+          const int32_t e = edges[size_t(k)];
+          for (int64_t q = adj.edge_face_offsets[size_t(e)];
+               q < adj.edge_face_offsets[size_t(e) + 1]; ++q) {
+            const int32_t g = adj.edge_faces[size_t(q)];
+            if (g == f) {
+              continue;
+            }
+            // insert (g, e) in order
+            size_t t = fill++;
+            for (; t > lo && (g < adj.neighbors[t - 1] ||
+                              (g == adj.neighbors[t - 1] && e < adj.neighbor_edges[t - 1]));
+                 --t) {
+              adj.neighbors[t] = adj.neighbors[t - 1];
+              adj.neighbor_edges[t] = adj.neighbor_edges[t - 1];
+            }
+            adj.neighbors[t] = g;
+            adj.neighbor_edges[t] = e;
+          }
+        }
+      }
+    });
+    return adj;
+  }
+
+  // dual graph: count each face's neighbours over all its edges, then fill
   adj.neighbor_offsets.assign(static_cast<size_t>(nf + 1), 0);
-  parallel_for_ranges(int64_t(0), nf, int64_t(8192), [&](const IndexRange<int64_t>& range) {
-    for (int64_t f = range.begin(); f < range.end(); ++f) {
-      std::array<int32_t, 3> edges;
-      const int n = face_distinct_edges(f, edges);
-      int64_t count = 0;
-      for (int k = 0; k < n; ++k) {
-        count += adj.edge_valence(size_t(edges[size_t(k)])) - 1;
-      }
-      adj.neighbor_offsets[size_t(f + 1)] = count;
+  for (size_t e = 0; e < adj.num_edges(); ++e) {
+    const int64_t valence = adj.edge_valence(e);
+    for (int64_t q = adj.edge_face_offsets[e]; q < adj.edge_face_offsets[e + 1]; ++q) {
+      adj.neighbor_offsets[size_t(adj.edge_faces[size_t(q)] + 1)] += valence - 1;
     }
-  });
+  }
   for (int64_t f = 0; f < nf; ++f) {
     adj.neighbor_offsets[size_t(f + 1)] += adj.neighbor_offsets[size_t(f)];
   }
+  std::vector<int64_t> fill(adj.neighbor_offsets.begin(), adj.neighbor_offsets.end() - 1);
   adj.neighbors.resize(static_cast<size_t>(adj.neighbor_offsets.back()));
   adj.neighbor_edges.resize(adj.neighbors.size());
-  parallel_for_ranges(int64_t(0), nf, int64_t(4096), [&](const IndexRange<int64_t>& range) {
-    for (int64_t f = range.begin(); f < range.end(); ++f) {
-      std::array<int32_t, 3> edges;
-      const int n = face_distinct_edges(f, edges);
-      const size_t lo = size_t(adj.neighbor_offsets[size_t(f)]);
-      size_t fill = lo;
-      for (int k = 0; k < n; ++k) {
-        const int32_t e = edges[size_t(k)];
-        for (int64_t q = adj.edge_face_offsets[size_t(e)]; q < adj.edge_face_offsets[size_t(e) + 1];
-             ++q) {
-          const int32_t g = adj.edge_faces[size_t(q)];
-          if (g == f) {
-            continue;
-          }
-          // insert (g, e) in order
-          size_t t = fill++;
-          for (; t > lo && (g < adj.neighbors[t - 1] ||
-                            (g == adj.neighbors[t - 1] && e < adj.neighbor_edges[t - 1]));
-               --t) {
-            adj.neighbors[t] = adj.neighbors[t - 1];
-            adj.neighbor_edges[t] = adj.neighbor_edges[t - 1];
-          }
-          adj.neighbors[t] = g;
-          adj.neighbor_edges[t] = e;
+  for (size_t e = 0; e < adj.num_edges(); ++e) {
+    const int64_t lo = adj.edge_face_offsets[e];
+    const int64_t hi = adj.edge_face_offsets[e + 1];
+    for (int64_t q = lo; q < hi; ++q) {
+      for (int64_t r = lo; r < hi; ++r) {
+        if (q != r) {
+          const int32_t f = adj.edge_faces[size_t(q)];
+          adj.neighbors[size_t(fill[size_t(f)])] = adj.edge_faces[size_t(r)];
+          adj.neighbor_edges[size_t(fill[size_t(f)]++)] = static_cast<int32_t>(e);
         }
       }
     }
-  });
+  }
+
+  // sort each face's neighbours (with their edges, by insertion: a face has few) so the graph
+  // does not depend on edge order
+  for (int64_t f = 0; f < nf; ++f) {
+    const size_t lo = size_t(adj.neighbor_offsets[size_t(f)]);
+    const size_t hi = size_t(adj.neighbor_offsets[size_t(f + 1)]);
+    for (size_t q = lo + 1; q < hi; ++q) {
+      const int32_t g = adj.neighbors[q], e = adj.neighbor_edges[q];
+      size_t t = q;
+      for (; t > lo && (g < adj.neighbors[t - 1] ||
+                        (g == adj.neighbors[t - 1] && e < adj.neighbor_edges[t - 1]));
+           --t) {
+        adj.neighbors[t] = adj.neighbors[t - 1];
+        adj.neighbor_edges[t] = adj.neighbor_edges[t - 1];
+      }
+      adj.neighbors[t] = g;
+      adj.neighbor_edges[t] = e;
+    }
+  }
   return adj;
 }
 
