@@ -35,9 +35,7 @@ struct FaceAdjacency {
 /// Uses the face-vertex incidence matrix through CXSparse: Fᵀ (vertices x faces) is the index
 /// buffer itself, and its transpose lists the faces of each vertex; each vertex then pairs with
 /// its higher-numbered neighbours to enumerate each edge once. This costs O(F log d) for vertex
-/// degree d, and avoids the sparse product F·Fᵀ. On meshes of 32,768 faces and more the vertices
-/// are walked in ranges of about equal incidence, one a thread at once, and the dual graph is
-/// made face by face in parallel: the arrays are the same for any number of threads.
+/// degree d, and avoids the sparse product F·Fᵀ.
 ///
 /// F: #F by 3 vertex indices in [0, num_vertices). Faces that repeat a vertex get -1 for the
 /// degenerate edge and still join the dual graph through their other edges.

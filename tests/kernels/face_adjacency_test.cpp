@@ -138,7 +138,7 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
 
 TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeSoupForAnyThreadCount) {
   // 40,000 random faces on 3,000 vertices: edges of one to many faces, faces repeating a
-  // vertex and faces listed twice; enough faces for the vertex walk to run in ranges at once
+  // vertex and faces listed twice
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> vertex(0, 2999);
   const int nf = 40000;
@@ -160,7 +160,7 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeSoupForAnyThreadCount) {
     many += two.edge_valence(e) >= 3 ? 1 : 0;
   }
   EXPECT_GT(many, 1000);  // the soup has non-manifold edges to spare
-  // one thread walks the vertices in one range: the same arrays
+  // the same arrays on one thread
   tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   const FaceAdjacency one = face_adjacency(F, 3000);
   EXPECT_EQ(one.edge_vertices, two.edge_vertices);
