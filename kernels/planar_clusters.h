@@ -41,7 +41,8 @@ int planar_cluster_parts(int64_t num_faces);
 ///
 /// Every face starts as a cluster carrying its area, first and second area moments and area-
 /// weighted normal sum, so the plane fit of any merge (the smallest eigenvector of the merged
-/// covariance) is O(1). Dual-graph edges wait in a priority queue keyed by the merged cluster's
+/// covariance, by Newton on its characteristic cubic) is O(1). Dual-graph edges wait in a
+/// priority queue (a radix heap: keys only rise) keyed by a lower bound of the merged cluster's
 /// cost: area-weighted squared distance to its plane over thickness², plus its normal spread
 /// Σ A_f (1 - n·n_f) at the best normal; both only grow as clusters grow, so a stale entry is a
 /// lower bound and is re-keyed when it surfaces rather than re-pushed after every merge. A merge
