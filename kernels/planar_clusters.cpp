@@ -409,12 +409,10 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   auto merged = [&](const Cluster& A, const Cluster& B) {
     return moments_of(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns);
   };
-  // a lower bound of the merge's cost from 3 Newton steps (queue keys need no more), and the
-  // eigenvalue bound it came from
-  auto cost_lower_bound = [&](const Moments& M, double& lambda) {
-    lambda = smallest_eigenvalue_from_below(M, 0.0, 3);
-    return cost_of(M, lambda, inv_t2);
-  };
+  // a lower bound of the merged covariance's smallest eigenvalue from 3 Newton steps: the cost
+  // it gives is a lower bound of the merge's cost (queue keys need no more), and a plane fit
+  // goes on from it
+  auto key_eigenvalue = [](const Moments& M) { return smallest_eigenvalue_from_below(M, 0.0, 3); };
 
   // scan members: the exact slab interval and squared radius about (n, c), and the largest
   // face angle
@@ -653,12 +651,11 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     // they are now
     std::vector<RadixKey> entries;
     entries.reserve(pairs.size());
-    double lambda;
     for (const auto& [f, g] : pairs) {
       const int32_t a = find(f), b = find(g);
       if (a != b) {
-        entries.push_back(key_of(
-            {cost_lower_bound(merged(clusters[size_t(a)], clusters[size_t(b)]), lambda), f, g}));
+        const Moments M = merged(clusters[size_t(a)], clusters[size_t(b)]);
+        entries.push_back(key_of({cost_of(M, key_eigenvalue(M), inv_t2), f, g}));
       }
     }
     // (monotone: a pair goes back in only at a key above the one just taken)
@@ -702,7 +699,8 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       const Moments M = merged(A, B);
       double lambda_lb = 0;
       if (!queue.empty()) {
-        const double lb = cost_lower_bound(M, lambda_lb);
+        lambda_lb = key_eigenvalue(M);
+        const double lb = cost_of(M, lambda_lb, inv_t2);
         if (lb > e.cost && lb > top_cost()) {
           requeue(lb);
           continue;
