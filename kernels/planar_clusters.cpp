@@ -20,12 +20,29 @@
 namespace plinth {
 namespace {
 
+// a symmetric 3x3 matrix by its upper triangle
+struct Sym3 {
+  double xx, xy, xz, yy, yz, zz;
+
+  Sym3& operator+=(const Sym3& o) {
+    xx += o.xx;
+    xy += o.xy;
+    xz += o.xz;
+    yy += o.yy;
+    yz += o.yz;
+    zz += o.zz;
+    return *this;
+  }
+  friend Sym3 operator+(Sym3 a, const Sym3& b) { return a += b; }
+};
+
 // what a cluster carries: exact moments, and conservative bounds for the planarity tests
-// (no default values: every field is set from its first face, in parallel)
-struct Cluster {
+// (no default values: every field is set from its first face, in parallel). Four cache lines,
+// the moments (all a queue key reads) in the first two
+struct alignas(64) Cluster {
   double area;
   Eigen::Vector3d m1;  // ∫ p dA
-  Eigen::Matrix3d m2;  // ∫ p pᵀ dA
+  Sym3 m2;             // ∫ p pᵀ dA
   Eigen::Vector3d ns;  // Σ A_f n_f
   Eigen::Vector3d normal;
   Eigen::Vector3d centroid;
@@ -33,15 +50,15 @@ struct Cluster {
   double radius;  // |p - centroid| <= radius over the vertices
   // face normals lie within angle h of the normal, kept as cos h and sin h (no trigonometry)
   double cos_h, sin_h;
-  bool has_normals;  // false: no face with a normal yet
   // a few of the cluster's own vertices and face normals, the extreme ones: the spread and
   // angle over them bound the merged values from below, so a hopeless merge is refused in O(1)
   std::array<int32_t, 8> support;  // vertex ids
-  int32_t n_support;
   std::array<int32_t, 4> normals;  // face ids
-  int32_t n_normals;
-  int32_t head, tail;  // member faces, linked through `next`
+  int32_t head, tail;              // member faces, linked through `next`
+  int8_t n_support, n_normals;
+  bool has_normals;  // false: no face with a normal yet
 };
+static_assert(sizeof(Cluster) == 256);
 
 // the points extreme along a plane's normal and three directions in the plane, met one at a
 // time (the first of equals kept)
@@ -101,30 +118,37 @@ void select_normals(const Eigen::Vector3d* ns, int n, const Eigen::Vector3d& nor
 struct Moments {
   double area;
   Eigen::Vector3d centroid;  // ∫ p dA / area (zero without area)
-  Eigen::Matrix3d C;         // covariance about the centroid, ∫ (p - c)(p - c)ᵀ dA / area
+  Sym3 C;                    // covariance about the centroid, ∫ (p - c)(p - c)ᵀ dA / area
   Eigen::Vector3d ns;        // Σ A_f n_f
   double t, q, d;            // C's invariants: trace, sum of principal 2x2 minors, determinant
 };
 
-Moments moments_of(double area, const Eigen::Vector3d& m1, const Eigen::Matrix3d& m2,
+Moments moments_of(double area, const Eigen::Vector3d& m1, const Sym3& m2,
                    const Eigen::Vector3d& ns) {
   Moments M;
   M.area = area;
   M.ns = ns;
   if (area <= 0) {
     M.centroid.setZero();
-    M.C.setZero();
+    M.C = {0, 0, 0, 0, 0, 0};
     M.t = M.q = M.d = 0;
     return M;
   }
   const double inv_area = 1.0 / area;
   M.centroid = m1 * inv_area;
-  M.C = m2 * inv_area - M.centroid * M.centroid.transpose();
-  const Eigen::Matrix3d& C = M.C;
-  M.t = C.trace();
-  M.q = C(0, 0) * C(1, 1) - C(0, 1) * C(0, 1) + C(0, 0) * C(2, 2) - C(0, 2) * C(0, 2) +
-        C(1, 1) * C(2, 2) - C(1, 2) * C(1, 2);
-  M.d = C.determinant();
+  const Eigen::Vector3d& c = M.centroid;
+  Sym3& C = M.C;
+  C.xx = m2.xx * inv_area - c.x() * c.x();
+  C.xy = m2.xy * inv_area - c.x() * c.y();
+  C.xz = m2.xz * inv_area - c.x() * c.z();
+  C.yy = m2.yy * inv_area - c.y() * c.y();
+  C.yz = m2.yz * inv_area - c.y() * c.z();
+  C.zz = m2.zz * inv_area - c.z() * c.z();
+  M.t = C.xx + C.yy + C.zz;
+  M.q = C.xx * C.yy - C.xy * C.xy + C.xx * C.zz - C.xz * C.xz + C.yy * C.zz - C.yz * C.yz;
+  // (cofactors along the first row)
+  M.d = C.xx * (C.yy * C.zz - C.yz * C.yz) - C.xy * (C.xy * C.zz - C.yz * C.xz) +
+        C.xz * (C.xy * C.yz - C.yy * C.xz);
   return M;
 }
 
@@ -177,8 +201,9 @@ Fit fit(const Moments& M, double x0, double inv_t2) {
   }
   f.centroid = M.centroid;
   const double lambda = smallest_eigenvalue_from_below(M, x0, 32);
-  const Eigen::Matrix3d K = M.C - lambda * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d r0 = K.row(0), r1 = K.row(1), r2 = K.row(2);
+  const Sym3& C = M.C;
+  const Eigen::Vector3d r0(C.xx - lambda, C.xy, C.xz), r1(C.xy, C.yy - lambda, C.yz),
+      r2(C.xz, C.yz, C.zz - lambda);
   const std::array<Eigen::Vector3d, 3> kernels = {r0.cross(r1), r0.cross(r2), r1.cross(r2)};
   size_t best = 0;
   for (size_t k = 1; k < 3; ++k) {
@@ -364,14 +389,18 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     }
   });
   // the exact area moments of face f's triangle: area, ∫ p dA, ∫ p pᵀ dA, A n
-  auto face_moments = [&](int32_t f, double& area, Eigen::Vector3d& m1, Eigen::Matrix3d& m2,
+  auto face_moments = [&](int32_t f, double& area, Eigen::Vector3d& m1, Sym3& m2,
                           Eigen::Vector3d& ns) {
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
     area = face_area[size_t(f)];
     const Eigen::Vector3d s = a + b + d;
     m1 = area * s / 3.0;
-    m2 = area / 12.0 *
-         (a * a.transpose() + b * b.transpose() + d * d.transpose() + s * s.transpose());
+    // (a aᵀ + b bᵀ + d dᵀ + s sᵀ) A / 12, entry by entry
+    const double k = area / 12.0;
+    auto entry = [&](int i, int j) {
+      return k * (a[i] * a[j] + b[i] * b[j] + d[i] * d[j] + s[i] * s[j]);
+    };
+    m2 = {entry(0, 0), entry(0, 1), entry(0, 2), entry(1, 1), entry(1, 2), entry(2, 2)};
     ns = area * face_normal[size_t(f)];
   };
 
@@ -499,11 +528,11 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
           // the patch's moments, summed in face order
           double area = 0;
           Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
-          Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();
+          Sym3 m2{0, 0, 0, 0, 0, 0};
           for (int32_t f = r; f >= 0; f = next[size_t(f)]) {
             double f_area;
             Eigen::Vector3d f_m1, f_ns;
-            Eigen::Matrix3d f_m2;
+            Sym3 f_m2;
             face_moments(f, f_area, f_m1, f_m2, f_ns);
             area += f_area;
             m1 += f_m1;
@@ -545,11 +574,11 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
             }
             continue;
           }
-          P.n_support = extremes.write(P.support);
+          P.n_support = int8_t(extremes.write(P.support));
           for (size_t k = 0; k < n_far; ++k) {
             P.normals[k] = far[k].second;
           }
-          P.n_normals = int32_t(n_far);
+          P.n_normals = int8_t(n_far);
           P.area = area;
           P.m1 = m1;
           P.m2 = m2;
@@ -796,14 +825,14 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       for (int i = 0; i < n_pts; ++i) {
         extremes.add(pts[size_t(i)], pts_id[size_t(i)]);
       }
-      A.n_support = extremes.write(A.support);
+      A.n_support = int8_t(extremes.write(A.support));
       std::array<int, 4> keep_nrm;
       int n_keep_nrm = 0;
       select_normals(nrm.data(), n_nrm, m.normal, keep_nrm, n_keep_nrm);
       for (int i = 0; i < n_keep_nrm; ++i) {
         A.normals[size_t(i)] = nrm_id[size_t(keep_nrm[size_t(i)])];
       }
-      A.n_normals = n_keep_nrm;
+      A.n_normals = int8_t(n_keep_nrm);
       A.area += B.area;
       A.m1 += B.m1;
       A.m2 += B.m2;
