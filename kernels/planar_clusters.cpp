@@ -637,9 +637,14 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     }
   }
 
-  // each dual-graph edge once, within its part or to another part, the parts at once
-  std::vector<std::vector<std::pair<int32_t, int32_t>>> inside(static_cast<size_t>(num_parts));
-  std::vector<std::vector<std::pair<int32_t, int32_t>>> border(static_cast<size_t>(num_parts));
+  // each dual-graph edge once, within its part or across a border, the parts at once. The parts
+  // are the leaves of the partition's tree, numbered so that two parts split at level L (0: the
+  // last split) differ first in bit L: a border edge goes with its level
+  using Pairs = std::vector<std::pair<int32_t, int32_t>>;
+  const int levels = std::countr_zero(unsigned(num_parts));
+  std::vector<Pairs> inside(static_cast<size_t>(num_parts));
+  std::vector<std::vector<Pairs>> border(static_cast<size_t>(num_parts),
+                                         std::vector<Pairs>(size_t(levels)));
   parallel_for(0, num_parts, [&](int p) {
     // (a closed mesh has 1.5 edges a face)
     inside[size_t(p)].reserve(
@@ -651,14 +656,24 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
         const int32_t g = adj.neighbors[size_t(q)];
         if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g) &&
             sets.root(f) != sets.root(g)) {
-          (part[size_t(g)] == p ? inside : border)[size_t(p)].emplace_back(f, g);
+          const int q = part[size_t(g)];
+          (q == p ? inside[size_t(p)]
+                  : border[size_t(p)][size_t(std::bit_width(unsigned(p ^ q)) - 1)])
+              .emplace_back(f, g);
         }
       }
     }
   });
-  std::vector<std::pair<int32_t, int32_t>> across;
-  for (const auto& pairs : border) {
-    across.insert(across.end(), pairs.begin(), pairs.end());
+  // the border edges of each subtree at each level (subtree k of level L: parts k 2^(L+1) on,
+  // 2^(L+1) of them), in part order
+  std::vector<std::vector<Pairs>> across(static_cast<size_t>(levels));
+  for (int L = 0; L < levels; ++L) {
+    across[size_t(L)].resize(size_t(num_parts >> (L + 1)));
+    for (int p = 0; p < num_parts; ++p) {
+      const Pairs& pairs = border[size_t(p)][size_t(L)];
+      Pairs& to = across[size_t(L)][size_t(p >> (L + 1))];
+      to.insert(to.end(), pairs.begin(), pairs.end());
+    }
   }
 
   // cluster versions (merges made into each), for the memo of refused pairs
@@ -847,11 +862,15 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     }
   };
 
-  // each part on its own (in parallel), then the merges across the parts' borders
-  std::vector<Stats> stats(size_t(num_parts) + 1);
+  // each part on its own (in parallel), then the merges across borders, level by level from the
+  // last split up: at each level the subtrees at once (their clusters lie within them)
+  std::vector<Stats> stats(size_t(2 * num_parts - 1));
   out.merges = out.coplanar_merges = patch_merges.load();
   parallel_for(0, num_parts, [&](int p) { run(inside[size_t(p)], stats[size_t(p)]); });
-  run(across, stats.back());
+  for (int L = 0, done = num_parts; L < levels; done += num_parts >> (L + 1), ++L) {
+    parallel_for(0, num_parts >> (L + 1),
+                 [&](int k) { run(across[size_t(L)][size_t(k)], stats[size_t(done + k)]); });
+  }
   for (const Stats& s : stats) {
     out.merges += s.merges;
     out.exact_checks += s.exact_checks;

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <map>
 #include <numbers>
+#include <random>
 #include <set>
 
 #include "engine/datasets_path.h"
@@ -175,25 +176,58 @@ TEST(PlanarClusters, AngleBoundStopsWrappingAroundAThinHandle) {
 }
 
 TEST(PlanarClusters, SameClustersForOneAndTwoThreads) {
-  // over 16k faces: clustered in two parts, at once when threads allow
-  const Model m = load_model("gen:mug:segments=1024");
-  ASSERT_GE(planar_cluster_parts(m.mesh.F.rows()), 2);
-  PlanarClusters one, two;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = cluster(m.mesh);
+  // over 16k faces: clustered in two parts; over 64k: in eight, whose borders merge level by
+  // level, the subtrees of a level at once when threads allow
+  for (const auto& [spec, parts] :
+       {std::pair{"gen:mug:segments=1024", 2}, std::pair{"gen:mug:segments=4096", 8}}) {
+    SCOPED_TRACE(spec);
+    const Model m = load_model(spec);
+    ASSERT_EQ(planar_cluster_parts(m.mesh.F.rows()), parts);
+    PlanarClusters one, two;
+    {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+      one = cluster(m.mesh);
+    }
+    {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+      two = cluster(m.mesh);
+    }
+    EXPECT_EQ(one.face_cluster, two.face_cluster);
+    EXPECT_EQ(one.num_clusters, two.num_clusters);
+    // the borders between parts keep the bounds too
+    double slab, angle;
+    worst_cluster(m.mesh, two, slab, angle);
+    EXPECT_LE(slab, 0.005 + 1e-12);
+    EXPECT_LE(angle, PlanarClusterOptions{}.max_angle + 1e-12);
   }
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    two = cluster(m.mesh);
+}
+
+TEST(PlanarClusters, ABumpyPlaneInEightPartsIsOneCluster) {
+  // a 1 m square of 72,200 triangles, its heights jittered by up to 0.1 mm (so nearly every
+  // merge goes through the queues): one plane within every bound, so one cluster, if every
+  // border of the eight parts is merged at its level
+  const int n = 190;
+  Mesh m;
+  m.V.resize((n + 1) * (n + 1), 3);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> bump(-1e-4, 1e-4);
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      m.V.row(i * (n + 1) + j) << double(i) / n, double(j) / n, bump(rng);
+    }
   }
-  EXPECT_EQ(one.face_cluster, two.face_cluster);
-  EXPECT_EQ(one.num_clusters, two.num_clusters);
-  // the borders between parts keep the bounds too
-  double slab, angle;
-  worst_cluster(m.mesh, two, slab, angle);
-  EXPECT_LE(slab, 0.005 + 1e-12);
-  EXPECT_LE(angle, PlanarClusterOptions{}.max_angle + 1e-12);
+  m.F.resize(2 * n * n, 3);
+  for (int i = 0, f = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const int v = i * (n + 1) + j;
+      m.F.row(f++) << v, v + n + 1, v + 1;
+      m.F.row(f++) << v + 1, v + n + 1, v + n + 2;
+    }
+  }
+  ASSERT_EQ(planar_cluster_parts(m.F.rows()), 8);
+  const PlanarClusters c = cluster(m);
+  EXPECT_LT(c.coplanar_merges, 100);
+  EXPECT_EQ(c.num_clusters, 1);
 }
 
 TEST(PlanarClusters, PartsDependOnSizeOnly) {
