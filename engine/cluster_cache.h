@@ -17,8 +17,9 @@
 namespace plinth {
 
 /// Bump when planar_clusters can give other clusters for the same input: entries of another
-/// version are stale and rebuilt.
-inline constexpr uint32_t kPlanarClustersVersion = 5;  // 2: parallel parts; 3: coplanar pre-pass; 4: planes by Newton; 5: sampled part splits
+/// version are stale and rebuilt. 2: parallel parts; 3: coplanar pre-pass; 4: planes by Newton;
+/// 5: sampled part splits; 6: border merges level by level.
+inline constexpr uint32_t kPlanarClustersVersion = 6;
 
 /// Bump when convex_decomposition can give other pieces for the same input.
 inline constexpr uint32_t kConvexDecompositionVersion = 1;
