@@ -690,7 +690,10 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
   struct Stats {
     int64_t merges = 0, exact_checks = 0, queue_pops = 0, fits = 0;
   };
-  auto run = [&](const std::vector<std::pair<int32_t, int32_t>>& pairs, Stats& st) {
+  auto run = [&](const std::vector<std::pair<int32_t, int32_t>>& pairs, Stats& out_stats) {
+    // (counted here and handed out at the end: the runs' Stats share cache lines, and a write
+    // at every pop would bounce them between the threads)
+    Stats st;
     // the queue: each pair keyed by a lower bound of its merge cost, against the clusters as
     // they are now
     std::vector<RadixKey> entries;
@@ -860,6 +863,7 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
       ++version[size_t(lo_id)];
       ++st.merges;
     }
+    out_stats = st;
   };
 
   // each part on its own (in parallel), then the merges across borders, level by level from the

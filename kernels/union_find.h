@@ -15,11 +15,17 @@ class DisjointSets {
  public:
   explicit DisjointSets(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
 
-  /// The root (lowest id) of x's set.
+  /// The root (lowest id) of x's set. An entry is written only when halving changes it: a
+  /// store of the same value still takes its cache line from other threads' caches, and most
+  /// finds meet a face whose parent is already the root.
   int32_t find(int32_t x) {
-    while (parent_[size_t(x)] != x) {
-      parent_[size_t(x)] = parent_[size_t(parent_[size_t(x)])];
-      x = parent_[size_t(x)];
+    for (int32_t p = parent_[size_t(x)]; p != x; p = parent_[size_t(x)]) {
+      const int32_t g = parent_[size_t(p)];
+      if (g == p) {
+        return p;  // x's parent is the root
+      }
+      parent_[size_t(x)] = g;
+      x = g;
     }
     return x;
   }
