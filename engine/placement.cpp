@@ -103,6 +103,7 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
   masks_.resize(nc);
   sample_once_ = std::make_unique<std::once_flag[]>(nc);
   samples_.resize(nc);
+  clearance_once_ = std::make_unique<std::once_flag[]>(2 * nc);
   clearance_.resize(nc);
 }
 
@@ -336,9 +337,10 @@ bool PlacementModel::inside_solid(const Eigen::Vector3d& p) const {
 }
 
 const CollisionMesh& PlacementModel::clearance_mesh(int32_t c, bool above_only, double slab) const {
-  const std::lock_guard<std::mutex> lock(clearance_mutex_);
+  // (made once each, and clusters' meshes at once: a tree over the environment takes
+  // milliseconds to build, and one lock over all of them held the other threads waiting)
   std::unique_ptr<CollisionMesh>& slot = clearance_[size_t(c)][above_only ? 1 : 0];
-  if (!slot) {
+  std::call_once(clearance_once_[2 * size_t(c) + (above_only ? 1 : 0)], [&] {
     const Cluster& k = clusters_.clusters[size_t(c)];
     const MatX3d& V = model_.mesh.V;
     const MatX3i& F = model_.mesh.F;
@@ -357,7 +359,7 @@ const CollisionMesh& PlacementModel::clearance_mesh(int32_t c, bool above_only, 
       }
     }
     slot = std::make_unique<CollisionMesh>(V, F, faces);
-  }
+  });
   return *slot;
 }
 

@@ -128,7 +128,7 @@ class PlacementModel {
 
   /// The collision tree for clearance from cluster c: every face but c's, and with
   /// `above_only` none lying wholly below c's plane (within `slab`: the support's own body),
-  /// made on first use.
+  /// made on first use (once, and different clusters' at once from several threads).
   const CollisionMesh& clearance_mesh(int32_t c, bool above_only, double slab = 0.005) const;
 
  private:
@@ -169,7 +169,7 @@ class PlacementModel {
   mutable double band_lo_ = 0, band_hi_ = 0;  // of the masks kept
   mutable std::unique_ptr<std::once_flag[]> mask_once_;
   mutable std::vector<std::unique_ptr<BandMask>> masks_;
-  mutable std::mutex clearance_mutex_;
+  mutable std::unique_ptr<std::once_flag[]> clearance_once_;  // 2 per cluster
   mutable std::vector<std::array<std::unique_ptr<CollisionMesh>, 2>> clearance_;
 };
 
