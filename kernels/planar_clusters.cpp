@@ -656,9 +656,9 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
         const int32_t g = adj.neighbors[size_t(q)];
         if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g) &&
             sets.root(f) != sets.root(g)) {
-          const int q = part[size_t(g)];
-          (q == p ? inside[size_t(p)]
-                  : border[size_t(p)][size_t(std::bit_width(unsigned(p ^ q)) - 1)])
+          const int p_g = part[size_t(g)];
+          (p_g == p ? inside[size_t(p)]
+                    : border[size_t(p)][size_t(std::bit_width(unsigned(p ^ p_g)) - 1)])
               .emplace_back(f, g);
         }
       }
