@@ -48,8 +48,7 @@ const char* placement_kind_name(PlacementKind k) {
 PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
     : model_(std::move(model)),
       clusters_(std::move(clusters)),
-      rays_(model_.mesh.V, model_.mesh.F),
-      collision_(model_.mesh.V, model_.mesh.F) {
+      rays_(model_.mesh.V, model_.mesh.F) {
   const Mesh& mesh = model_.mesh;
   const int64_t nf = mesh.F.rows();
 
@@ -105,6 +104,13 @@ PlacementModel::PlacementModel(Model model, ClusteredModel clusters)
   samples_.resize(nc);
   clearance_once_ = std::make_unique<std::once_flag[]>(2 * nc);
   clearance_.resize(nc);
+}
+
+const CollisionMesh& PlacementModel::collision() const {
+  std::call_once(collision_once_, [&] {
+    collision_ = std::make_unique<CollisionMesh>(model_.mesh.V, model_.mesh.F);
+  });
+  return *collision_;
 }
 
 const CollisionMesh& PlacementModel::hull_collision() const {

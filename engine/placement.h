@@ -57,7 +57,9 @@ class PlacementModel {
   const Model& model() const { return model_; }
   const ClusteredModel& clusters() const { return clusters_; }
   const RayScene& rays() const { return rays_; }
-  const CollisionMesh& collision() const { return collision_; }
+  /// The model's collision tree, made on first use (FCL builds it on one thread: about 90 ms for
+  /// a 27k-triangle shelf, so a sweep builds the environments' beside its first jobs).
+  const CollisionMesh& collision() const;
   /// The collision tree of the model's convex hull, over the model's own vertices (what
   /// mesh_distance_via_hull needs to measure clearance sooner), made on first use.
   const CollisionMesh& hull_collision() const;
@@ -135,7 +137,8 @@ class PlacementModel {
   Model model_;
   ClusteredModel clusters_;
   RayScene rays_;
-  CollisionMesh collision_;
+  mutable std::once_flag collision_once_;
+  mutable std::unique_ptr<CollisionMesh> collision_;
   Eigen::AlignedBox3d bounds_;
   mutable std::once_flag facets_once_;
   mutable MatX3i hull_;                                        // the convex hull's triangles

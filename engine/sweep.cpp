@@ -556,29 +556,40 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
       progress(at);
     }
   };
-  parallel_for_ranges(size_t(0), pending.size(), size_t(1), [&](const IndexRange<size_t>& range) {
-    for (size_t k = range.begin(); k != range.end(); ++k) {
-      // (asked to stop: no job starts)
-      if (stop != nullptr && stop->load()) {
-        return;
-      }
-      const int64_t id = pending[k];
-      const JobRef& ref = jobs[size_t(id)];
-      PlacementMemo* memo = memos[size_t(ref.env) * n_objects + size_t(ref.object)].get();
-      JobRow row = run_job(id, ref, spec, models, rows, clicks, object_place, memo);
-      std::vector<JobRow> full;
-      {
-        const std::lock_guard<std::mutex> lock(gather_mutex);
-        gathered.push_back(std::move(row));
-        if (gathered.size() >= size_t(spec.batch)) {
-          full.swap(gathered);
+  // the environments' collision trees come first, on the pool beside the first jobs: each takes
+  // one thread a while (about 90 ms for a 27k-triangle shelf), and every job on its environment
+  // needs it
+  const size_t warm = pending.empty() ? 0 : spec.envs.size();
+  parallel_for_ranges(
+      size_t(0), warm + pending.size(), size_t(1), [&](const IndexRange<size_t>& range) {
+        for (size_t k = range.begin(); k != range.end(); ++k) {
+          // (asked to stop: no job starts)
+          if (stop != nullptr && stop->load()) {
+            return;
+          }
+          if (k < warm) {
+            if (models[n_objects + k]) {
+              models[n_objects + k]->collision();
+            }
+            continue;
+          }
+          const int64_t id = pending[k - warm];
+          const JobRef& ref = jobs[size_t(id)];
+          PlacementMemo* memo = memos[size_t(ref.env) * n_objects + size_t(ref.object)].get();
+          JobRow row = run_job(id, ref, spec, models, rows, clicks, object_place, memo);
+          std::vector<JobRow> full;
+          {
+            const std::lock_guard<std::mutex> lock(gather_mutex);
+            gathered.push_back(std::move(row));
+            if (gathered.size() >= size_t(spec.batch)) {
+              full.swap(gathered);
+            }
+          }
+          if (!full.empty()) {
+            commit(std::move(full));
+          }
         }
-      }
-      if (!full.empty()) {
-        commit(std::move(full));
-      }
-    }
-  });
+      });
   if (!gathered.empty()) {
     commit(std::move(gathered));
   }
