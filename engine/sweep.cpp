@@ -568,8 +568,12 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
             return;
           }
           if (k < warm) {
-            if (models[n_objects + k]) {
-              models[n_objects + k]->collision();
+            // (a tree that cannot be made fails each of its environment's jobs, in their rows)
+            try {
+              if (models[n_objects + k]) {
+                models[n_objects + k]->collision();
+              }
+            } catch (const std::exception&) {
             }
             continue;
           }
