@@ -420,11 +420,14 @@ SweepSummary run_sweep(const SweepSpec& spec, ResultStore& store,
   }
   SweepSummary summary;
 
-  // the models, each loaded and clustered once; a failure is its row's error
+  // the models, each loaded and clustered once; a failure is its row's error. The environments
+  // start first: they are the largest models as a rule, and one started last held up the
+  // loading while the other threads had nothing left to load
   const size_t n_objects = spec.objects.size(), n = n_objects + spec.envs.size();
   std::vector<std::shared_ptr<const PlacementModel>> models(n);
   std::vector<ModelRow> rows(n);
-  parallel_for(size_t(0), n, [&](size_t i) {
+  parallel_for(size_t(0), n, [&](size_t k) {
+    const size_t i = k < spec.envs.size() ? n_objects + k : k - spec.envs.size();
     if (stop != nullptr && stop->load()) {
       return;  // asked to stop: no more models load
     }
