@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace plinth {
@@ -36,15 +37,19 @@ TEST(ParallelFor, EveryIndexOnceInChunksNoLongerThanTheGrain) {
 }
 
 TEST(ParallelFor, ABodysExceptionIsRethrownAfterTheLoop) {
+  // every chunk from 10 on throws, so whichever thread first runs one stops the loop (with a
+  // single throwing chunk, a thread held off the processor before reaching it let the other
+  // thread run every other chunk first, and the count below failed on a loaded machine)
   std::atomic<int> ran{0};
-  EXPECT_THROW(parallel_for_ranges(0, 100000, 1,
-                                   [&](const IndexRange<int>& r) {
-                                     ran.fetch_add(1);
-                                     if (r.begin() == 10) {
-                                       throw std::runtime_error("chunk 10");
-                                     }
-                                   }),
-               std::runtime_error);
+  EXPECT_THROW(
+      parallel_for_ranges(0, 100000, 1,
+                          [&](const IndexRange<int>& r) {
+                            ran.fetch_add(1);
+                            if (r.begin() >= 10) {
+                              throw std::runtime_error("chunk " + std::to_string(r.begin()));
+                            }
+                          }),
+      std::runtime_error);
   // the loop stopped handing out chunks (TBB cancels, the threads stop taking)
   EXPECT_LT(ran.load(), 100000);
 }
