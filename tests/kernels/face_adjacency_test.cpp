@@ -118,22 +118,11 @@ void expect_matches_edge_map(const MatX3i& F, const FaceAdjacency& adj) {
 TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
   // a 20 x 20 grid of quads split into triangles, with a few faces repeating a vertex
   const int n = 20;
-  MatX3d V = MatX3d::Zero((n + 1) * (n + 1), 3);
-  std::vector<Eigen::Vector3i> tris;
-  for (int r = 0; r < n; ++r) {
-    for (int c = 0; c < n; ++c) {
-      const int a = r * (n + 1) + c;
-      tris.emplace_back(a, a + 1, a + n + 2);
-      tris.emplace_back(a, a + n + 2, a + n + 1);
-    }
-  }
-  tris.emplace_back(5, 5, 6);  // the lower vertex repeated
-  tris.emplace_back(7, 8, 8);  // the higher vertex repeated
-  MatX3i F(int(tris.size()), 3);
-  for (size_t t = 0; t < tris.size(); ++t) {
-    F.row(int(t)) = tris[t].transpose();
-  }
-  expect_matches_edge_map(F, face_adjacency(F, V.rows()));
+  MatX3i F = test::grid_faces(n);
+  F.conservativeResize(F.rows() + 2, 3);
+  F.row(F.rows() - 2) << 5, 5, 6;  // the lower vertex repeated
+  F.row(F.rows() - 1) << 7, 8, 8;  // the higher vertex repeated
+  expect_matches_edge_map(F, face_adjacency(F, (n + 1) * (n + 1)));
 }
 
 TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeSoupForAnyThreadCount) {

@@ -216,14 +216,7 @@ TEST(PlanarClusters, ABumpyPlaneInEightPartsIsOneCluster) {
       m.V.row(i * (n + 1) + j) << double(i) / n, double(j) / n, bump(rng);
     }
   }
-  m.F.resize(2 * n * n, 3);
-  for (int i = 0, f = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const int v = i * (n + 1) + j;
-      m.F.row(f++) << v, v + n + 1, v + 1;
-      m.F.row(f++) << v + 1, v + n + 1, v + n + 2;
-    }
-  }
+  m.F = test::grid_faces(n);
   ASSERT_EQ(planar_cluster_parts(m.F.rows()), 8);
   const PlanarClusters c = cluster(m);
   EXPECT_LT(c.coplanar_merges, 100);

@@ -19,4 +19,18 @@ inline void unit_cube(MatX3d& V, MatX3i& F) {
       3, 0, 4, 3, 4, 7;   // x = 0, -x
 }
 
+/// The triangles of an n by n grid of quads over (n + 1)^2 vertices numbered row by row (vertex
+/// r (n + 1) + c at row r, column c), two a quad, each split along the same diagonal.
+inline MatX3i grid_faces(int n) {
+  MatX3i F(2 * n * n, 3);
+  for (int r = 0, f = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      const int a = r * (n + 1) + c;
+      F.row(f++) << a, a + 1, a + n + 2;
+      F.row(f++) << a, a + n + 2, a + n + 1;
+    }
+  }
+  return F;
+}
+
 }  // namespace plinth::test
