@@ -8,6 +8,8 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <numeric>
+#include <span>
 #include <sstream>
 
 #include "engine/error.h"
@@ -1026,10 +1028,13 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     b_hi = std::max(b_hi, q.dot(B));
   }
 
-  // an environment sample at (a, b) along the rectangle's axes
+  // the point at (a, b) along the environment cluster's rectangle axes, and a sample there
+  const auto env_point = [&](double a, double b) -> Eigen::Vector2d {
+    return rect.center + a * A + b * B;
+  };
   auto add_env_sample = [&](double a, double b) {
     RaySample r;
-    r.p_E = rect.center + a * A + b * B;
+    r.p_E = env_point(a, b);
     r.from_object = false;
     r.object_known = false;
     samples.push_back(r);
@@ -1196,57 +1201,84 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       // Those are cast first (level 0), then the rest coarse to fine (every 4th node each way,
       // then every 2nd, then the others): once the lift shows the candidate held off, no more
       // rays (without the bound, all at once in the nodes' order). The nodes placed a hair
-      // inside the range ends, in rows of i, each given its level and counted
+      // inside the range ends, in rows of i
       const BandMask* band =
           options.held_off_bound
               ? object.band_mask(c.object_cluster, 2 * options.coplanar_slab, options.ray_window)
               : nullptr;
       const bool banded = band != nullptr && band->marked_cells() > 0;
       const int levels = options.held_off_bound ? 4 : 1;
-      std::array<size_t, 5> level_start{};
-      std::vector<uint8_t> level_of(size_t(na) * size_t(nb));
       std::vector<double> node_b(static_cast<size_t>(nb));
       for (int j = 0; j < nb; ++j) {
         node_b[size_t(j)] = fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo);
       }
-      const size_t first = samples.size();
+      const auto node_a = [&](int i) { return fa_lo + (i + 0.5) / na * (fa_hi - fa_lo); };
+      // each node's level, before any node is made
+      const size_t n_nodes = size_t(na) * size_t(nb);
+      std::vector<uint8_t> level_of(n_nodes);
+      size_t n_level0 = 0;
       for (int i = 0; i < na; ++i) {
-        const double node_a = fa_lo + (i + 0.5) / na * (fa_hi - fa_lo);
+        const double a = node_a(i);
         for (int j = 0; j < nb; ++j) {
-          add_env_sample(node_a, node_b[size_t(j)]);
           const int level =
-              levels == 1 || (banded && band->marked(rays.object_plane_point(samples.back().p_E)))
+              levels == 1 || (banded && band->marked(rays.object_plane_point(
+                                            env_point(a, node_b[size_t(j)]))))
                   ? 0
               : i % 4 == 0 && j % 4 == 0 ? 1
               : i % 2 == 0 && j % 2 == 0 ? 2
                                          : 3;
           level_of[size_t(i) * size_t(nb) + size_t(j)] = uint8_t(level);
-          ++level_start[size_t(level) + 1];
+          n_level0 += level == 0 ? 1 : 0;
         }
       }
-      for (size_t l = 1; l < level_start.size(); ++l) {
-        level_start[l] += level_start[l - 1];
-      }
-      std::vector<size_t> order(level_of.size());
-      {
-        std::array<size_t, 4> next{level_start[0], level_start[1], level_start[2], level_start[3]};
-        for (size_t node = 0; node < level_of.size(); ++node) {
-          order[next[level_of[node]]++] = first + node;
-        }
-      }
-      for (int level = 0; level < levels; ++level) {
-        const size_t from = level_start[size_t(level)], to = level_start[size_t(level) + 1];
-        const std::span<const size_t> cast =
-            std::span<const size_t>(order).subspan(from, to - from);
-        rays.cast_each(cast);
+      // the lift raised by the samples just cast
+      const auto raise_lift = [&](std::span<const size_t> cast) {
         for (const size_t k : cast) {
           if (samples[k].hit_env && samples[k].hit_object) {
             lift = std::max(lift, samples[k].z_env - samples[k].z_object);
           }
         }
-        if (held_off(lift)) {
-          out.rejected_by = PlacementTest::kStability;
-          return out;
+      };
+      // level 0 first, its nodes (in node order) made and cast alone: a candidate they show
+      // held off (most held off are) never makes the others
+      const size_t first = samples.size();
+      for (size_t node = 0; node < n_nodes; ++node) {
+        if (level_of[node] == 0) {
+          add_env_sample(node_a(int(node / size_t(nb))), node_b[node % size_t(nb)]);
+        }
+      }
+      std::vector<size_t> cast(n_level0);
+      std::iota(cast.begin(), cast.end(), first);
+      rays.cast_each(std::span<const size_t>(cast));
+      raise_lift(cast);
+      if (held_off(lift)) {
+        out.rejected_by = PlacementTest::kStability;
+        return out;
+      }
+      if (levels > 1) {
+        // then every node in node order (level 0's as cast), and the other levels cast in turn
+        const std::vector<RaySample> level0(samples.begin() + ptrdiff_t(first), samples.end());
+        samples.resize(first);
+        for (size_t node = 0, z = 0; node < n_nodes; ++node) {
+          if (level_of[node] == 0) {
+            samples.push_back(level0[z++]);
+          } else {
+            add_env_sample(node_a(int(node / size_t(nb))), node_b[node % size_t(nb)]);
+          }
+        }
+        for (int level = 1; level < levels; ++level) {
+          cast.clear();
+          for (size_t node = 0; node < n_nodes; ++node) {
+            if (level_of[node] == level) {
+              cast.push_back(first + node);
+            }
+          }
+          rays.cast_each(std::span<const size_t>(cast));
+          raise_lift(cast);
+          if (held_off(lift)) {
+            out.rejected_by = PlacementTest::kStability;
+            return out;
+          }
         }
       }
     }
