@@ -1213,16 +1213,26 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
         node_b[size_t(j)] = fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo);
       }
       const auto node_a = [&](int i) { return fa_lo + (i + 0.5) / na * (fa_hi - fa_lo); };
-      // each node's level, before any node is made
+      // each node's level, before any node is made. The band's grid coordinates are affine in
+      // the node's (a, b): a row's start, then a step a node (the levels only order the rays:
+      // any levels give the same answer)
       const size_t n_nodes = size_t(na) * size_t(nb);
       std::vector<uint8_t> level_of(n_nodes);
       size_t n_level0 = 0;
+      Eigen::Vector2d g_0 = Eigen::Vector2d::Zero(), g_a = g_0, g_b = g_0;
+      if (banded) {
+        const auto band_point = [&](double a, double b) {
+          return band->grid_point(rays.object_plane_point(env_point(a, b)));
+        };
+        g_0 = band_point(0, 0);
+        g_a = band_point(1, 0) - g_0;
+        g_b = band_point(0, 1) - g_0;
+      }
       for (int i = 0; i < na; ++i) {
-        const double a = node_a(i);
+        const Eigen::Vector2d g_i = g_0 + node_a(i) * g_a;
         for (int j = 0; j < nb; ++j) {
           const int level =
-              levels == 1 || (banded && band->marked(rays.object_plane_point(
-                                            env_point(a, node_b[size_t(j)]))))
+              levels == 1 || (banded && band->marked_at(g_i + node_b[size_t(j)] * g_b))
                   ? 0
               : i % 4 == 0 && j % 4 == 0 ? 1
               : i % 2 == 0 && j % 2 == 0 ? 2

@@ -20,13 +20,21 @@ class BandMask {
   BandMask() = default;
 
   /// Whether the cell holding uw (the plane's coordinates) is marked; false outside the box.
-  bool marked(const Eigen::Vector2d& uw) const {
-    const double fu = (uw.x() - lo_.x()) * inv_cell_, fw = (uw.y() - lo_.y()) * inv_cell_;
+  bool marked(const Eigen::Vector2d& uw) const { return marked_at(grid_point(uw)); }
+
+  /// The grid coordinates of uw (the plane's coordinates): cells along u and w from the grid's
+  /// corner, an affine map of uw.
+  Eigen::Vector2d grid_point(const Eigen::Vector2d& uw) const {
+    return {(uw.x() - lo_.x()) * inv_cell_, (uw.y() - lo_.y()) * inv_cell_};
+  }
+
+  /// Whether the cell holding grid coordinates g (grid_point) is marked; false off the grid.
+  bool marked_at(const Eigen::Vector2d& g) const {
     // (the comparisons also turn away NaN)
-    if (!(fu >= 0 && fw >= 0 && fu < double(nu_) && fw < double(nw_))) {
+    if (!(g.x() >= 0 && g.y() >= 0 && g.x() < double(nu_) && g.y() < double(nw_))) {
       return false;
     }
-    return marks_[size_t(int(fu)) * size_t(nw_) + size_t(int(fw))] != 0;
+    return marks_[size_t(int(g.x())) * size_t(nw_) + size_t(int(g.y()))] != 0;
   }
 
   /// How many cells are marked.
