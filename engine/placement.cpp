@@ -964,10 +964,12 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   std::vector<RaySample>& samples = rays.samples;
   const std::vector<SurfaceSample>& object_samples = object.samples(c.object_cluster);
   samples.reserve(object_samples.size() + 256);
+  samples.resize(object_samples.size());
   double sample_offset = 0;  // the samples' farthest offset beyond the cluster's plane
-  for (const SurfaceSample& s : object_samples) {
+  for (size_t k = 0; k < object_samples.size(); ++k) {
+    const SurfaceSample& s = object_samples[k];
     sample_offset = std::max(sample_offset, s.offset);
-    RaySample r;
+    RaySample& r = samples[k];
     r.p_E = to_env(s.uw);
     r.from_object = true;
     // a cluster's samples are on the object; a hull facet's span gaps between the parts of the
@@ -976,7 +978,6 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     r.hit_object = r.object_known;
     r.on_object = r.object_known;
     r.z_object = -s.offset;
-    samples.push_back(r);
   }
   const size_t n_object = samples.size();
   if (n_object == 0) {
@@ -1059,14 +1060,22 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       const int na = std::clamp(grid_cells(ga_hi - ga_lo, spacing) + 1, 2, 16);
       const int nb = std::clamp(grid_cells(gb_hi - gb_lo, spacing) + 1, 2, 24);
       // nodes [from, to) of the grid, a hair inside the range ends: node k in column k / na,
-      // the columns from the outside in (0, nb-1, 1, ...), row k % na
+      // the columns from the outside in (0, nb-1, 1, ...), row k % na (the rows' and the
+      // columns' places worked out once)
       const size_t n_nodes = size_t(na) * size_t(nb);
+      std::array<double, 16> row_a;
+      std::array<double, 24> column_b;
+      for (int i = 0; i < na; ++i) {
+        row_a[size_t(i)] = ga_lo + (i + 0.5) / na * (ga_hi - ga_lo);
+      }
+      for (int j = 0; j < nb; ++j) {
+        column_b[size_t(j)] = gb_lo + (j + 0.5) / nb * (gb_hi - gb_lo);
+      }
       const auto add_nodes = [&](size_t from, size_t to) {
         for (size_t k = from; k < to; ++k) {
           const int jj = int(k / size_t(na)), i = int(k % size_t(na));
           const int j = jj % 2 == 0 ? jj / 2 : nb - 1 - jj / 2;
-          add_env_sample(ga_lo + (i + 0.5) / na * (ga_hi - ga_lo),
-                         gb_lo + (j + 0.5) / nb * (gb_hi - gb_lo));
+          add_env_sample(row_a[size_t(i)], column_b[size_t(j)]);
         }
       };
       if (!env_side) {
