@@ -1240,12 +1240,12 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       for (int i = 0; i < na; ++i) {
         const Eigen::Vector2d g_i = g_0 + node_a(i) * g_a;
         for (int j = 0; j < nb; ++j) {
-          const int level =
-              levels == 1 || (banded && band->marked_at(g_i + node_b[size_t(j)] * g_b))
-                  ? 0
-              : i % 4 == 0 && j % 4 == 0 ? 1
-              : i % 2 == 0 && j % 2 == 0 ? 2
-                                         : 3;
+          const bool deep =
+              levels == 1 || (banded && band->marked_at(g_i + node_b[size_t(j)] * g_b));
+          const int level = deep                       ? 0
+                            : i % 4 == 0 && j % 4 == 0 ? 1
+                            : i % 2 == 0 && j % 2 == 0 ? 2
+                                                       : 3;
           level_of[size_t(i) * size_t(nb) + size_t(j)] = uint8_t(level);
           n_level0 += level == 0 ? 1 : 0;
         }
