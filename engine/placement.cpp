@@ -1222,6 +1222,10 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
         node_b[size_t(j)] = fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo);
       }
       const auto node_a = [&](int i) { return fa_lo + (i + 0.5) / na * (fa_hi - fa_lo); };
+      // the sample at node `node` (row node / nb, column node % nb)
+      const auto add_node = [&](size_t node) {
+        add_env_sample(node_a(int(node / size_t(nb))), node_b[node % size_t(nb)]);
+      };
       // each node's level, before any node is made. The band's grid coordinates are affine in
       // the node's (a, b): a row's start, then a step a node (the levels only order the rays:
       // any levels give the same answer)
@@ -1263,7 +1267,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       const size_t first = samples.size();
       for (size_t node = 0; node < n_nodes; ++node) {
         if (level_of[node] == 0) {
-          add_env_sample(node_a(int(node / size_t(nb))), node_b[node % size_t(nb)]);
+          add_node(node);
         }
       }
       std::vector<size_t> cast(n_level0);
@@ -1282,7 +1286,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
           if (level_of[node] == 0) {
             samples.push_back(level0[z++]);
           } else {
-            add_env_sample(node_a(int(node / size_t(nb))), node_b[node % size_t(nb)]);
+            add_node(node);
           }
         }
         for (int level = 1; level < levels; ++level) {
