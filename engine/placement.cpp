@@ -964,12 +964,10 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   std::vector<RaySample>& samples = rays.samples;
   const std::vector<SurfaceSample>& object_samples = object.samples(c.object_cluster);
   samples.reserve(object_samples.size() + 256);
-  samples.resize(object_samples.size());
   double sample_offset = 0;  // the samples' farthest offset beyond the cluster's plane
-  for (size_t k = 0; k < object_samples.size(); ++k) {
-    const SurfaceSample& s = object_samples[k];
+  for (const SurfaceSample& s : object_samples) {
     sample_offset = std::max(sample_offset, s.offset);
-    RaySample& r = samples[k];
+    RaySample r;
     r.p_E = to_env(s.uw);
     r.from_object = true;
     // a cluster's samples are on the object; a hull facet's span gaps between the parts of the
@@ -978,6 +976,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
     r.hit_object = r.object_known;
     r.on_object = r.object_known;
     r.z_object = -s.offset;
+    samples.push_back(r);
   }
   const size_t n_object = samples.size();
   if (n_object == 0) {
@@ -1033,13 +1032,14 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
   const auto env_point = [&](double a, double b) -> Eigen::Vector2d {
     return rect.center + a * A + b * B;
   };
-  auto add_env_sample = [&](double a, double b) {
+  const auto env_sample = [&](double a, double b) {
     RaySample r;
     r.p_E = env_point(a, b);
     r.from_object = false;
     r.object_known = false;
-    samples.push_back(r);
+    return r;
   };
+  const auto add_env_sample = [&](double a, double b) { samples.push_back(env_sample(a, b)); };
 
   // the middle of the object's footprint along the environment's long axis
   const double mid_lo = a_lo + 0.1 * (a_hi - a_lo), mid_hi = a_hi - 0.1 * (a_hi - a_lo);
@@ -1222,10 +1222,12 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
         node_b[size_t(j)] = fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo);
       }
       const auto node_a = [&](int i) { return fa_lo + (i + 0.5) / na * (fa_hi - fa_lo); };
-      // the sample at node `node` (row node / nb, column node % nb)
-      const auto add_node = [&](size_t node) {
-        add_env_sample(node_a(int(node / size_t(nb))), node_b[node % size_t(nb)]);
+      // the sample at node `node` (row node / nb, column node % nb): added, or made at a place
+      const auto node_sample = [&](size_t node) {
+        return env_sample(node_a(int(node / size_t(nb))), node_b[node % size_t(nb)]);
       };
+      const auto add_node = [&](size_t node) { samples.push_back(node_sample(node)); };
+      const auto add_node_at = [&](size_t k, size_t node) { samples[k] = node_sample(node); };
       // each node's level, before any node is made. The band's grid coordinates are affine in
       // the node's (a, b): a row's start, then a step a node (the levels only order the rays:
       // any levels give the same answer)
@@ -1279,25 +1281,39 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
         return out;
       }
       if (levels > 1) {
-        // then every node in node order (level 0's as cast), and the other levels cast in turn
-        const std::vector<RaySample> level0(samples.begin() + ptrdiff_t(first), samples.end());
-        samples.resize(first);
-        for (size_t node = 0, z = 0; node < n_nodes; ++node) {
+        // then every node in node order, in place: from the last node back, level 0's moved
+        // up to their places (each lies at or before its own, behind every one not yet moved)
+        // and the others made there
+        samples.resize(first + n_nodes);
+        for (size_t node = n_nodes, z = n_level0; node-- > 0;) {
           if (level_of[node] == 0) {
-            samples.push_back(level0[z++]);
+            samples[first + node] = samples[first + --z];
           } else {
-            add_node(node);
+            add_node_at(first + node, node);
+          }
+        }
+        // and the other levels cast in turn, each in node order (counted, then placed)
+        std::array<size_t, 5> level_start{};
+        for (const uint8_t level : level_of) {
+          ++level_start[size_t(level) + 1];
+        }
+        for (size_t l = 1; l < level_start.size(); ++l) {
+          level_start[l] += level_start[l - 1];
+        }
+        cast.resize(n_nodes);
+        {
+          std::array<size_t, 4> next{level_start[0], level_start[1], level_start[2],
+                                     level_start[3]};
+          for (size_t node = 0; node < n_nodes; ++node) {
+            cast[next[level_of[node]]++] = first + node;
           }
         }
         for (int level = 1; level < levels; ++level) {
-          cast.clear();
-          for (size_t node = 0; node < n_nodes; ++node) {
-            if (level_of[node] == level) {
-              cast.push_back(first + node);
-            }
-          }
-          rays.cast_each(std::span<const size_t>(cast));
-          raise_lift(cast);
+          const std::span<const size_t> batch = std::span<const size_t>(cast).subspan(
+              level_start[size_t(level)],
+              level_start[size_t(level) + 1] - level_start[size_t(level)]);
+          rays.cast_each(batch);
+          raise_lift(batch);
           if (held_off(lift)) {
             out.rejected_by = PlacementTest::kStability;
             return out;
