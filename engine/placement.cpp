@@ -1063,14 +1063,8 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       // the columns from the outside in (0, nb-1, 1, ...), row k % na (the rows' and the
       // columns' places worked out once)
       const size_t n_nodes = size_t(na) * size_t(nb);
-      std::array<double, 16> row_a;
-      std::array<double, 24> column_b;
-      for (int i = 0; i < na; ++i) {
-        row_a[size_t(i)] = ga_lo + (i + 0.5) / na * (ga_hi - ga_lo);
-      }
-      for (int j = 0; j < nb; ++j) {
-        column_b[size_t(j)] = gb_lo + (j + 0.5) / nb * (gb_hi - gb_lo);
-      }
+      const std::vector<double> row_a = cell_centres(ga_lo, ga_hi, na),
+                                column_b = cell_centres(gb_lo, gb_hi, nb);
       const auto add_nodes = [&](size_t from, size_t to) {
         for (size_t k = from; k < to; ++k) {
           const int jj = int(k / size_t(na)), i = int(k % size_t(na));
@@ -1217,14 +1211,11 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
               : nullptr;
       const bool banded = band != nullptr && band->marked_cells() > 0;
       const int levels = options.held_off_bound ? 4 : 1;
-      std::vector<double> node_b(static_cast<size_t>(nb));
-      for (int j = 0; j < nb; ++j) {
-        node_b[size_t(j)] = fb_lo + (j + 0.5) / nb * (fb_hi - fb_lo);
-      }
-      const auto node_a = [&](int i) { return fa_lo + (i + 0.5) / na * (fa_hi - fa_lo); };
+      const std::vector<double> node_a = cell_centres(fa_lo, fa_hi, na),
+                                node_b = cell_centres(fb_lo, fb_hi, nb);
       // the sample at node `node` (row node / nb, column node % nb): added, or made at a place
       const auto node_sample = [&](size_t node) {
-        return env_sample(node_a(int(node / size_t(nb))), node_b[node % size_t(nb)]);
+        return env_sample(node_a[node / size_t(nb)], node_b[node % size_t(nb)]);
       };
       const auto add_node = [&](size_t node) { samples.push_back(node_sample(node)); };
       const auto add_node_at = [&](size_t k, size_t node) { samples[k] = node_sample(node); };
@@ -1233,7 +1224,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
       // any levels give the same answer)
       const size_t n_nodes = size_t(na) * size_t(nb);
       std::vector<uint8_t> level_of(n_nodes);
-      size_t n_level0 = 0;
+      std::array<size_t, 5> level_start{};  // (counts first, then where each level starts)
       Eigen::Vector2d g_0 = Eigen::Vector2d::Zero(), g_a = g_0, g_b = g_0;
       if (banded) {
         const auto band_point = [&](double a, double b) {
@@ -1244,7 +1235,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
         g_b = band_point(0, 1) - g_0;
       }
       for (int i = 0; i < na; ++i) {
-        const Eigen::Vector2d g_i = g_0 + node_a(i) * g_a;
+        const Eigen::Vector2d g_i = g_0 + node_a[size_t(i)] * g_a;
         for (int j = 0; j < nb; ++j) {
           const bool deep =
               levels == 1 || (banded && band->marked_at(g_i + node_b[size_t(j)] * g_b));
@@ -1253,9 +1244,13 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
                             : i % 2 == 0 && j % 2 == 0 ? 2
                                                        : 3;
           level_of[size_t(i) * size_t(nb) + size_t(j)] = uint8_t(level);
-          n_level0 += level == 0 ? 1 : 0;
+          ++level_start[size_t(level) + 1];
         }
       }
+      for (size_t l = 1; l < level_start.size(); ++l) {
+        level_start[l] += level_start[l - 1];
+      }
+      const size_t n_level0 = level_start[1];
       // the lift raised by the samples just cast
       const auto raise_lift = [&](std::span<const size_t> cast) {
         for (const size_t k : cast) {
@@ -1292,14 +1287,7 @@ Outcome evaluate(const PlacementModel& object, const PlacementModel& env, const 
             add_node_at(first + node, node);
           }
         }
-        // and the other levels cast in turn, each in node order (counted, then placed)
-        std::array<size_t, 5> level_start{};
-        for (const uint8_t level : level_of) {
-          ++level_start[size_t(level) + 1];
-        }
-        for (size_t l = 1; l < level_start.size(); ++l) {
-          level_start[l] += level_start[l - 1];
-        }
+        // and the other levels cast in turn, each in node order
         cast.resize(n_nodes);
         {
           std::array<size_t, 4> next{level_start[0], level_start[1], level_start[2],

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <vector>
 
 namespace plinth {
 
@@ -11,6 +12,16 @@ namespace plinth {
 /// change with the last bit of a pose.
 inline int grid_cells(double length, double spacing) {
   return int(std::ceil(length / spacing - 1e-9));
+}
+
+/// The centres of n equal cells over [lo, hi]: lo + (i + 0.5) / n (hi - lo) for i in [0, n),
+/// each a hair inside the range's ends.
+inline std::vector<double> cell_centres(double lo, double hi, int n) {
+  std::vector<double> centres(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    centres[static_cast<size_t>(i)] = lo + (i + 0.5) / n * (hi - lo);
+  }
+  return centres;
 }
 
 }  // namespace plinth
