@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "bench/bench_models.h"
 #include "bench/vsa_peer.h"
@@ -19,15 +20,16 @@
 namespace plinth::bench {
 namespace {
 
-// adjacency + clustering, 5 mm and 30 degrees, on state.range(0) threads
+// adjacency + clustering, 5 mm and 30 degrees, on state.range(0) threads, as the engine runs
+// them (adjacent_planar_clusters: the adjacency beside the faces' planes)
 void BM_PlanarClusters(benchmark::State& state, const BenchModel* b) {
   const Mesh& m = b->model.mesh;
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
   PlanarClusters c;
   for (auto _ : state) {
-    const FaceAdjacency adj = face_adjacency(m.F, m.V.rows());
-    c = planar_clusters(m.V, m.F, adj);
-    benchmark::DoNotOptimize(c);
+    AdjacentPlanarClusters both = adjacent_planar_clusters(m.V, m.F);
+    c = std::move(both.clusters);
+    benchmark::DoNotOptimize(both);
   }
   state.SetItemsProcessed(state.iterations() * m.F.rows());
   const ClusterBounds bounds = measure_cluster_bounds(m.V, m.F, c.face_cluster);

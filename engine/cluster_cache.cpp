@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/cache_entry.h"
@@ -82,15 +83,22 @@ uint64_t planar_clusters_key(const Mesh& mesh, const PlanarClusterOptions& optio
   return f.h;
 }
 
-PlanarClusters cached_planar_clusters(const Mesh& mesh, const FaceAdjacency& adjacency,
-                                      const PlanarClusterOptions& options,
-                                      const std::filesystem::path& dir, CacheResult& result) {
-  FaceLabels labels =
-      cached_labels(kPlanarClustersEntry, planar_clusters_key(mesh, options), mesh.F.rows(), true,
-                    dir, result, [&] {
-                      PlanarClusters pc = planar_clusters(mesh.V, mesh.F, adjacency, options);
-                      return FaceLabels{std::move(pc.face_cluster), pc.num_clusters};
-                    });
+PlanarClusters cached_planar_clusters(const Mesh& mesh, const PlanarClusterOptions& options,
+                                      const std::filesystem::path& dir, CacheResult& result,
+                                      FaceAdjacency& adjacency) {
+  bool adjacency_built = false;
+  FaceLabels labels = cached_labels(
+      kPlanarClustersEntry, planar_clusters_key(mesh, options), mesh.F.rows(), true, dir, result,
+      [&] {
+        AdjacentPlanarClusters both = adjacent_planar_clusters(mesh.V, mesh.F, options);
+        adjacency = std::move(both.adjacency);
+        adjacency_built = true;
+        return FaceLabels{std::move(both.clusters.face_cluster), both.clusters.num_clusters};
+      });
+  // (read from the cache: the adjacency alone)
+  if (!adjacency_built) {
+    adjacency = face_adjacency(mesh.F, mesh.V.rows());
+  }
   PlanarClusters pc;
   pc.face_cluster = std::move(labels.label);
   pc.num_clusters = labels.count;

@@ -36,13 +36,14 @@ inline constexpr CacheEntryKind kConvexPiecesEntry = {
 uint64_t planar_clusters_key(const Mesh& mesh, const PlanarClusterOptions& options);
 
 /// Planar clusters of `mesh`, from the cache folder `dir` when an entry for its key is there and
-/// intact, else computed by planar_clusters (with `adjacency`, face_adjacency(mesh.F)) and stored.
-/// Entries are checked (magic, version, key, sizes, checksum, id ranges) and written through a
-/// temporary file and a rename, so a crash never leaves a half-written entry; a folder that cannot
-/// be written only turns the cache off. `dir` empty: no cache.
-PlanarClusters cached_planar_clusters(const Mesh& mesh, const FaceAdjacency& adjacency,
-                                      const PlanarClusterOptions& options,
-                                      const std::filesystem::path& dir, CacheResult& result);
+/// intact, else computed by adjacent_planar_clusters and stored; `adjacency` gets
+/// face_adjacency(mesh.F) either way (built beside the faces' planes when the clusters are
+/// computed). Entries are checked (magic, version, key, sizes, checksum, id ranges) and written
+/// through a temporary file and a rename, so a crash never leaves a half-written entry; a folder
+/// that cannot be written only turns the cache off. `dir` empty: no cache.
+PlanarClusters cached_planar_clusters(const Mesh& mesh, const PlanarClusterOptions& options,
+                                      const std::filesystem::path& dir, CacheResult& result,
+                                      FaceAdjacency& adjacency);
 
 /// The cache key of a mesh and the decomposition's options (as planar_clusters_key).
 uint64_t convex_decomposition_key(const Mesh& mesh, const ConvexDecompositionOptions& options);

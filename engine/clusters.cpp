@@ -114,8 +114,8 @@ ClusteredModel cluster_model(const Mesh& mesh, const ClusterOptions& options,
                              const std::filesystem::path& cache_dir) {
   const auto start = std::chrono::steady_clock::now();
   ClusteredModel out;
-  const FaceAdjacency adj = face_adjacency(mesh.F, mesh.V.rows());
-  const PlanarClusters pc = cached_planar_clusters(mesh, adj, options.planar, cache_dir, out.cache);
+  FaceAdjacency adj;
+  const PlanarClusters pc = cached_planar_clusters(mesh, options.planar, cache_dir, out.cache, adj);
   out.planar_clusters = pc.num_clusters;
 
   // members and fitted plane of each planar cluster

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "kernels/planar_clusters.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -11,6 +13,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <stdexcept>
+#include <utility>
 
 #include "kernels/parallel_for.h"
 #include "kernels/radix_queue.h"
@@ -360,15 +364,13 @@ int planar_cluster_parts(int64_t num_faces) {
   return parts;
 }
 
-PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAdjacency& adj,
-                               const PlanarClusterOptions& options) {
+PlanarFaces planar_faces(const MatX3d& V_in, const MatX3i& F) {
   const int32_t nf = static_cast<int32_t>(F.rows());
-  const double inv_t2 = 1.0 / (options.thickness * options.thickness);
-  const double cos_max_angle = std::cos(options.max_angle);
-  PlanarClusters out;
+  PlanarFaces out;
 
   // work about the bounding-box centre, so the moments keep their precision
-  MatX3d V = V_in;
+  out.V = V_in;
+  MatX3d& V = out.V;
   if (V.rows() > 0) {
     const Eigen::RowVector3d o = 0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff());
     V.rowwise() -= o;
@@ -376,18 +378,60 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
 
   // the unit normal and the area of each face (zero normal for a face of zero area), in
   // parallel
-  std::vector<Eigen::Vector3d> face_normal(static_cast<size_t>(nf));
-  std::vector<double> face_area(static_cast<size_t>(nf));
+  out.normal.resize(static_cast<size_t>(nf));
+  out.area.resize(static_cast<size_t>(nf));
   parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
       const Eigen::Vector3d cross = (b - a).cross(d - a);
       const double length = cross.norm();
-      face_area[size_t(f)] = 0.5 * length;
-      face_normal[size_t(f)] =
+      out.area[size_t(f)] = 0.5 * length;
+      out.normal[size_t(f)] =
           0.5 * length > 0 ? Eigen::Vector3d(cross / length) : Eigen::Vector3d::Zero();
     }
   });
+
+  // parts of the dual graph, by a spatial split of the face centroids: their number depends on
+  // the mesh's size only, never on the threads, so the result is the same for any thread count
+  MatX3d centroids(nf, 3);
+  parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      centroids.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
+    }
+  });
+  out.part = spatial_partition(centroids, planar_cluster_parts(nf));
+  return out;
+}
+
+PlanarClusters planar_clusters(const MatX3d& V, const MatX3i& F, const FaceAdjacency& adj,
+                               const PlanarClusterOptions& options) {
+  return planar_clusters(planar_faces(V, F), F, adj, options);
+}
+
+AdjacentPlanarClusters adjacent_planar_clusters(const MatX3d& V, const MatX3i& F,
+                                                const PlanarClusterOptions& options) {
+  // the adjacency (serial) beside the faces' planes and parts (which need no adjacency)
+  AdjacentPlanarClusters out;
+  PlanarFaces faces;
+  tbb::parallel_invoke([&] { out.adjacency = face_adjacency(F, V.rows()); },
+                       [&] { faces = planar_faces(V, F); });
+  out.clusters = planar_clusters(std::move(faces), F, out.adjacency, options);
+  return out;
+}
+
+PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdjacency& adj,
+                               const PlanarClusterOptions& options) {
+  const int32_t nf = static_cast<int32_t>(F.rows());
+  if (faces.normal.size() != size_t(nf) || faces.area.size() != size_t(nf) ||
+      faces.part.size() != size_t(nf)) {
+    throw std::invalid_argument("planar_clusters: the planar faces are not those of F");
+  }
+  const double inv_t2 = 1.0 / (options.thickness * options.thickness);
+  const double cos_max_angle = std::cos(options.max_angle);
+  PlanarClusters out;
+  const MatX3d& V = faces.V;
+  const std::vector<Eigen::Vector3d>& face_normal = faces.normal;
+  const std::vector<double>& face_area = faces.area;
   // the exact area moments of face f's triangle: area, ∫ p dA, ∫ p pᵀ dA, A n
   auto face_moments = [&](int32_t f, double& area, Eigen::Vector3d& m1, Sym3& m2,
                           Eigen::Vector3d& ns) {
@@ -605,17 +649,10 @@ PlanarClusters planar_clusters(const MatX3d& V_in, const MatX3i& F, const FaceAd
     }
   });
 
-  // parts of the dual graph, by a spatial split of the face centroids: their number depends on
-  // the mesh's size only, never on the threads, so the result is the same for any thread count
+  // the parts (planar_faces): a coplanar patch lies in the part of its lowest face (only faces
+  // under a root change)
   const int num_parts = planar_cluster_parts(nf);
-  MatX3d centroids(nf, 3);
-  parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
-    for (int32_t f = range.begin(); f < range.end(); ++f) {
-      centroids.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
-    }
-  });
-  std::vector<int32_t> part = spatial_partition(centroids, num_parts);
-  // a coplanar patch lies in the part of its lowest face (only faces under a root change)
+  std::vector<int32_t>& part = faces.part;
   parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       part[size_t(f)] = part[size_t(sets.root(f))];

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
@@ -67,5 +68,33 @@ int planar_cluster_parts(int64_t num_faces);
 /// normal and no weight, but their vertices still count toward the slab.
 PlanarClusters planar_clusters(const MatX3d& V, const MatX3i& F, const FaceAdjacency& adj,
                                const PlanarClusterOptions& options = {});
+
+/// What planar_clusters first finds of the faces, without their adjacency: so it can be found
+/// while face_adjacency runs.
+struct PlanarFaces {
+  MatX3d V;                             ///< the positions, about their bounding box's centre
+  std::vector<Eigen::Vector3d> normal;  ///< #F unit normals (zero for a face of zero area)
+  std::vector<double> area;             ///< #F areas
+  std::vector<int32_t> part;            ///< #F parts: spatial_partition of the centroids
+};
+
+/// The faces' planes and parts (see PlanarFaces), in parallel.
+PlanarFaces planar_faces(const MatX3d& V, const MatX3i& F);
+
+/// planar_clusters from the faces' planes and parts (planar_faces(V, F)): the same clusters.
+/// Throws std::invalid_argument when `faces` is not of #F faces.
+PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdjacency& adj,
+                               const PlanarClusterOptions& options = {});
+
+/// A mesh's face adjacency and its planar clusters.
+struct AdjacentPlanarClusters {
+  FaceAdjacency adjacency;  ///< face_adjacency(F, #V)
+  PlanarClusters clusters;  ///< planar_clusters(V, F, adjacency, options)
+};
+
+/// face_adjacency and planar_clusters of a mesh, the adjacency (a serial walk) built while
+/// planar_faces runs beside it on the TBB pool: the same results as the two calls in turn.
+AdjacentPlanarClusters adjacent_planar_clusters(const MatX3d& V, const MatX3i& F,
+                                                const PlanarClusterOptions& options = {});
 
 }  // namespace plinth

@@ -41,6 +41,24 @@ TEST(ClusterCache, SecondRunHitsAndEqualsAFreshRun) {
   }
 }
 
+TEST(ClusterCache, TheAdjacencyComesBackOnAMissAndOnAHit) {
+  // computed with the clusters on a miss (beside the faces' planes), alone on a hit: both
+  // face_adjacency's
+  const Model m = load_model("gen:mug:segments=64");
+  const FaceAdjacency expected = face_adjacency(m.mesh.F, m.mesh.V.rows());
+  const fs::path dir = test::temp_dir() / "cache";
+  for (const CacheResult want : {CacheResult::kStored, CacheResult::kHit}) {
+    CacheResult got = CacheResult::kNone;
+    FaceAdjacency adj;
+    const PlanarClusters pc = cached_planar_clusters(m.mesh, {}, dir, got, adj);
+    EXPECT_EQ(got, want);
+    EXPECT_EQ(adj.neighbor_offsets, expected.neighbor_offsets);
+    EXPECT_EQ(adj.neighbors, expected.neighbors);
+    EXPECT_EQ(adj.face_edges, expected.face_edges);
+    EXPECT_EQ(pc.face_cluster, planar_clusters(m.mesh.V, m.mesh.F, expected).face_cluster);
+  }
+}
+
 TEST(ClusterCache, OtherThresholdsOrContentAreOtherEntries) {
   const Model m = load_model("gen:cylinder");
   const fs::path dir = test::temp_dir() / "cache";

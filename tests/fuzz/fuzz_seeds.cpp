@@ -238,7 +238,8 @@ int main(int argc, char** argv) {
     fs::remove_all(scratch);
     const Mesh table = load_model("gen:table").mesh;
     CacheResult result;
-    cached_planar_clusters(table, face_adjacency(table.F, table.V.rows()), {}, scratch, result);
+    FaceAdjacency adjacency;
+    cached_planar_clusters(table, {}, scratch, result, adjacency);
     const fs::path entry =
         cache_entry_path(scratch, kPlanarClustersEntry, planar_clusters_key(table, {}));
     bool corrupt = false;

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <random>
 #include <set>
+#include <stdexcept>
 
 #include "engine/datasets_path.h"
 #include "engine/model.h"
@@ -221,6 +222,39 @@ TEST(PlanarClusters, ABumpyPlaneInEightPartsIsOneCluster) {
   const PlanarClusters c = cluster(m);
   EXPECT_LT(c.coplanar_merges, 100);
   EXPECT_EQ(c.num_clusters, 1);
+}
+
+TEST(PlanarClusters, TheAdjacencyBesideThePlanesGivesWhatTheCallsInTurnGive) {
+  // eight parts and a mesh of one part, on two threads: the adjacency built beside the faces'
+  // planes is face_adjacency's, and the clusters planar_clusters' with it
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+  for (const char* spec : {"gen:mug:segments=4096", "gen:table"}) {
+    SCOPED_TRACE(spec);
+    const Model m = load_model(spec);
+    const FaceAdjacency adj = face_adjacency(m.mesh.F, m.mesh.V.rows());
+    const PlanarClusters alone = planar_clusters(m.mesh.V, m.mesh.F, adj);
+    const AdjacentPlanarClusters both = adjacent_planar_clusters(m.mesh.V, m.mesh.F);
+    EXPECT_EQ(both.adjacency.neighbor_offsets, adj.neighbor_offsets);
+    EXPECT_EQ(both.adjacency.neighbors, adj.neighbors);
+    EXPECT_EQ(both.adjacency.neighbor_edges, adj.neighbor_edges);
+    EXPECT_EQ(both.adjacency.face_edges, adj.face_edges);
+    EXPECT_EQ(both.clusters.face_cluster, alone.face_cluster);
+    EXPECT_EQ(both.clusters.num_clusters, alone.num_clusters);
+    EXPECT_EQ(both.clusters.merges, alone.merges);
+    EXPECT_EQ(both.clusters.queue_pops, alone.queue_pops);
+  }
+}
+
+TEST(PlanarClusters, PlanarFacesOfOtherFacesAreRefused) {
+  const Model cube = load_model("gen:cube");
+  const Model table = load_model("gen:table");
+  const FaceAdjacency adj = face_adjacency(table.mesh.F, table.mesh.V.rows());
+  EXPECT_THROW(planar_clusters(planar_faces(cube.mesh.V, cube.mesh.F), table.mesh.F, adj),
+               std::invalid_argument);
+  // the same faces' planes are taken
+  EXPECT_EQ(
+      planar_clusters(planar_faces(table.mesh.V, table.mesh.F), table.mesh.F, adj).face_cluster,
+      planar_clusters(table.mesh.V, table.mesh.F, adj).face_cluster);
 }
 
 TEST(PlanarClusters, PartsDependOnSizeOnly) {
