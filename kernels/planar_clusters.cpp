@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "kernels/planar_clusters.h"
 
+#include <tbb/global_control.h>
 #include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -410,11 +412,21 @@ PlanarClusters planar_clusters(const MatX3d& V, const MatX3i& F, const FaceAdjac
 
 AdjacentPlanarClusters adjacent_planar_clusters(const MatX3d& V, const MatX3i& F,
                                                 const PlanarClusterOptions& options) {
-  // the adjacency (serial) beside the faces' planes and parts (which need no adjacency)
+  // the adjacency (serial) beside the faces' planes and parts (which need no adjacency); on
+  // one thread the planes come second, fresh in the cache for the clustering
   AdjacentPlanarClusters out;
   PlanarFaces faces;
-  tbb::parallel_invoke([&] { out.adjacency = face_adjacency(F, V.rows()); },
-                       [&] { faces = planar_faces(V, F); });
+  const auto adjacency = [&] { out.adjacency = face_adjacency(F, V.rows()); };
+  const auto planes = [&] { faces = planar_faces(V, F); };
+  const size_t threads =
+      std::min(size_t(tbb::this_task_arena::max_concurrency()),
+               tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  if (threads > 1) {
+    tbb::parallel_invoke(adjacency, planes);
+  } else {
+    adjacency();
+    planes();
+  }
   out.clusters = planar_clusters(std::move(faces), F, out.adjacency, options);
   return out;
 }
@@ -556,95 +568,87 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
     patch_tail[size_t(r)] = f;
   }
-  std::vector<int32_t> patch_roots;
-  for (int32_t r = 0; r < nf; ++r) {
-    if (patch_size[size_t(r)] > 1) {
-      patch_roots.push_back(r);  // (a root: only roots count their patch's faces)
-    }
-  }
   std::atomic<int64_t> patch_merges{0};
-  std::vector<uint8_t> in_patch(size_t(nf), 0);  // a face of a patch kept as one cluster
-  parallel_for_ranges(
-      size_t(0), patch_roots.size(), size_t(16), [&](const IndexRange<size_t>& range) {
-        for (size_t i = range.begin(); i < range.end(); ++i) {
-          const int32_t r = patch_roots[i];
-          Cluster& P = clusters[size_t(r)];
-          // the patch's moments, summed in face order
-          double area = 0;
-          Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
-          Sym3 m2{0, 0, 0, 0, 0, 0};
-          for (int32_t f = r; f >= 0; f = next[size_t(f)]) {
-            double f_area;
-            Eigen::Vector3d f_m1, f_ns;
-            Sym3 f_m2;
-            face_moments(f, f_area, f_m1, f_m2, f_ns);
-            area += f_area;
-            m1 += f_m1;
-            m2 += f_m2;
-            ns += f_ns;
-          }
-          const Fit m = fit(moments_of(area, m1, m2, ns), 0.0, inv_t2);
-          // its exact slab, radius and largest face angle about the fitted plane, and the
-          // extreme vertices and farthest face normals (the lowest (cos, face) pairs), as a
-          // merge would keep them
-          double lo = 0, hi = 0, radius2 = 0, min_cos = 1;
-          ExtremePoints extremes(m.normal);
-          std::array<std::pair<double, int32_t>, 4> far;
-          size_t n_far = 0;
-          for (int32_t f = r; f >= 0; f = next[size_t(f)]) {
-            for (int k = 0; k < 3; ++k) {
-              const Eigen::Vector3d p = V.row(F(f, k)).transpose();
-              const double h = m.normal.dot(p - m.centroid);
-              lo = std::min(lo, h);
-              hi = std::max(hi, h);
-              radius2 = std::max(radius2, (p - m.centroid).squaredNorm());
-              extremes.add(p, F(f, k));
-            }
-            const std::pair<double, int32_t> c{m.normal.dot(face_normal[size_t(f)]), f};
-            min_cos = std::min(min_cos, c.first);
-            if (n_far < far.size() || c < far[n_far - 1]) {
-              size_t t = n_far < far.size() ? n_far++ : n_far - 1;
-              for (; t > 0 && c < far[t - 1]; --t) {
-                far[t] = far[t - 1];
-              }
-              far[t] = c;
-            }
-          }
-          if (hi - lo > options.thickness || min_cos < cos_max_angle) {
-            // a patch that crept past the bounds along many faces: every face its own cluster
-            for (int32_t f = r, g; f >= 0; f = g) {
-              g = next[size_t(f)];
-              next[size_t(f)] = -1;
-            }
-            continue;
-          }
-          P.n_support = int8_t(extremes.write(P.support));
-          for (size_t k = 0; k < n_far; ++k) {
-            P.normals[k] = far[k].second;
-          }
-          P.n_normals = int8_t(n_far);
-          P.area = area;
-          P.m1 = m1;
-          P.m2 = m2;
-          P.ns = ns;
-          set_plane(P, m, lo, hi, std::sqrt(radius2),
-                    {min_cos, std::sqrt(std::max(0.0, 1 - min_cos * min_cos))});
-          P.has_normals = true;
-          P.head = r;
-          P.tail = patch_tail[size_t(r)];
-          in_patch[size_t(r)] = 1;
-          for (int32_t f = next[size_t(r)]; f >= 0; f = next[size_t(f)]) {
-            sets.attach(f, r);
-            in_patch[size_t(f)] = 1;
-          }
-          patch_merges += patch_size[size_t(r)] - 1;
+  // the patch rooted at r as one cluster, or (when it breaks the bounds) its faces as their own
+  const auto init_patch = [&](int32_t r) {
+    Cluster& P = clusters[size_t(r)];
+    // the patch's moments, summed in face order
+    double area = 0;
+    Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
+    Sym3 m2{0, 0, 0, 0, 0, 0};
+    for (int32_t f = r; f >= 0; f = next[size_t(f)]) {
+      double f_area;
+      Eigen::Vector3d f_m1, f_ns;
+      Sym3 f_m2;
+      face_moments(f, f_area, f_m1, f_m2, f_ns);
+      area += f_area;
+      m1 += f_m1;
+      m2 += f_m2;
+      ns += f_ns;
+    }
+    const Fit m = fit(moments_of(area, m1, m2, ns), 0.0, inv_t2);
+    // its exact slab, radius and largest face angle about the fitted plane, and the
+    // extreme vertices and farthest face normals (the lowest (cos, face) pairs), as a
+    // merge would keep them
+    double lo = 0, hi = 0, radius2 = 0, min_cos = 1;
+    ExtremePoints extremes(m.normal);
+    std::array<std::pair<double, int32_t>, 4> far;
+    size_t n_far = 0;
+    for (int32_t f = r; f >= 0; f = next[size_t(f)]) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d p = V.row(F(f, k)).transpose();
+        const double h = m.normal.dot(p - m.centroid);
+        lo = std::min(lo, h);
+        hi = std::max(hi, h);
+        radius2 = std::max(radius2, (p - m.centroid).squaredNorm());
+        extremes.add(p, F(f, k));
+      }
+      const std::pair<double, int32_t> c{m.normal.dot(face_normal[size_t(f)]), f};
+      min_cos = std::min(min_cos, c.first);
+      if (n_far < far.size() || c < far[n_far - 1]) {
+        size_t t = n_far < far.size() ? n_far++ : n_far - 1;
+        for (; t > 0 && c < far[t - 1]; --t) {
+          far[t] = far[t - 1];
         }
-      });
-  // every other face as a cluster of its own
-  parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
-    for (int32_t f = range.begin(); f < range.end(); ++f) {
-      if (!in_patch[size_t(f)]) {
+        far[t] = c;
+      }
+    }
+    if (hi - lo > options.thickness || min_cos < cos_max_angle) {
+      // a patch that crept past the bounds along many faces: every face its own cluster
+      for (int32_t f = r, g; f >= 0; f = g) {
+        g = next[size_t(f)];
+        next[size_t(f)] = -1;
         init_face(f);
+      }
+      return;
+    }
+    P.n_support = int8_t(extremes.write(P.support));
+    for (size_t k = 0; k < n_far; ++k) {
+      P.normals[k] = far[k].second;
+    }
+    P.n_normals = int8_t(n_far);
+    P.area = area;
+    P.m1 = m1;
+    P.m2 = m2;
+    P.ns = ns;
+    set_plane(P, m, lo, hi, std::sqrt(radius2),
+              {min_cos, std::sqrt(std::max(0.0, 1 - min_cos * min_cos))});
+    P.has_normals = true;
+    P.head = r;
+    P.tail = patch_tail[size_t(r)];
+    for (int32_t f = next[size_t(r)]; f >= 0; f = next[size_t(f)]) {
+      sets.attach(f, r);
+    }
+    patch_merges += patch_size[size_t(r)] - 1;
+  };
+  // every face as a cluster of its own or as its patch's root, in one pass (a patch's other
+  // faces: their root's)
+  parallel_for_ranges(int32_t(0), nf, int32_t(1024), [&](const IndexRange<int32_t>& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      if (patch_size[size_t(f)] == 1) {
+        init_face(f);
+      } else if (patch_size[size_t(f)] > 1) {
+        init_patch(f);
       }
     }
   });
