@@ -524,7 +524,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // here they cost a union each instead of queue entries, fits and re-keys
   const double flat_cos = 1 - 1e-12;
   const double flat_dist = 1e-6 * options.thickness;
-  std::vector<uint8_t> coplanar(adj.neighbors.size(), 0);  // per dual-graph edge slot
+  // the patches, joined as found: unions in any order give the same sets, each rooted at its
+  // lowest face
+  DisjointSets flat(static_cast<size_t>(nf));
   parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       const Eigen::Vector3d& n_f = face_normal[size_t(f)];
@@ -539,20 +541,12 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         for (int k = 0; k < 3 && in_plane; ++k) {
           in_plane = std::abs(n_f.dot(V.row(F(g, k)).transpose() - p_f)) <= flat_dist;
         }
-        coplanar[size_t(q)] = in_plane ? 1 : 0;
+        if (in_plane) {
+          flat.concurrent_unite(f, g);
+        }
       }
     }
   });
-  // the patches: unions in any order give the same sets, each rooted at its lowest face
-  DisjointSets flat(static_cast<size_t>(nf));
-  for (int32_t f = 0; f < nf; ++f) {
-    for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
-         ++q) {
-      if (coplanar[size_t(q)]) {
-        flat.unite(f, adj.neighbors[size_t(q)]);
-      }
-    }
-  }
 
   // each coplanar patch as one cluster: its members listed in face order, its moments summed,
   // its bounds measured exactly; a patch that (by creeping along many faces) breaks the bounds

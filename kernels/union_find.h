@@ -2,9 +2,11 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 namespace plinth {
@@ -30,6 +32,22 @@ class DisjointSets {
     return x;
   }
 
+  /// find, safe beside concurrent_unite (see there).
+  int32_t concurrent_find(int32_t x) {
+    const auto parent = [&](int32_t y) {
+      return std::atomic_ref<int32_t>(parent_[size_t(y)]).load(std::memory_order_relaxed);
+    };
+    for (int32_t p = parent(x); p != x; p = parent(x)) {
+      const int32_t g = parent(p);
+      if (g == p) {
+        return p;
+      }
+      std::atomic_ref<int32_t>(parent_[size_t(x)]).store(g, std::memory_order_relaxed);
+      x = g;
+    }
+    return x;
+  }
+
   /// The root of x's set, without shortening paths (safe beside other readers).
   int32_t root(int32_t x) const {
     while (parent_[size_t(x)] != x) {
@@ -50,6 +68,30 @@ class DisjointSets {
 
   /// Join the set rooted at `child` into the set rooted at `root` (both must be roots).
   void attach(int32_t child, int32_t root) { parent_[size_t(child)] = root; }
+
+  /// unite, safe beside other threads' concurrent_unite calls (and nothing else) on the same
+  /// sets: a root is linked under the other by a compare-and-swap that fails if it was linked
+  /// meanwhile (then both are found again). Links only ever point to lower ids, so the sets and
+  /// their roots (the lowest ids) come out the same in any order; paths are halved by relaxed
+  /// stores, which may only put an older ancestor back.
+  int32_t concurrent_unite(int32_t a, int32_t b) {
+    for (;;) {
+      a = concurrent_find(a);
+      b = concurrent_find(b);
+      if (a == b) {
+        return a;
+      }
+      if (a > b) {
+        std::swap(a, b);
+      }
+      // (b, the higher root, under a)
+      int32_t expected = b;
+      if (std::atomic_ref<int32_t>(parent_[size_t(b)])
+              .compare_exchange_strong(expected, a, std::memory_order_relaxed)) {
+        return a;
+      }
+    }
+  }
 
  private:
   std::vector<int32_t> parent_;
