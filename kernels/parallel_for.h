@@ -6,7 +6,10 @@
 #pragma once
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -90,6 +93,46 @@ void parallel_for(T begin, T end, const Body& body) {
   });
 #else
   tbb::parallel_for(begin, end, body);
+#endif
+}
+
+/// The threads the parallel loops may use here: the pool's arena within any
+/// tbb::global_control limit (this_task_arena::max_concurrency() alone ignores such a limit).
+inline size_t parallel_threads() {
+#ifdef PLINTH_STD_THREADS
+  return std::max(2u, std::thread::hardware_concurrency());
+#else
+  return std::min(size_t(tbb::this_task_arena::max_concurrency()),
+                  tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+#endif
+}
+
+/// a() and b() at once, on two threads when there are (else one after the other). An exception
+/// from either is rethrown after the call's work has stopped (on TBB the other function may then
+/// not have run at all).
+template <typename A, typename B>
+void parallel_invoke(const A& a, const B& b) {
+#ifdef PLINTH_STD_THREADS
+  std::exception_ptr b_error;
+  std::thread other([&] {
+    try {
+      b();
+    } catch (...) {
+      b_error = std::current_exception();
+    }
+  });
+  try {
+    a();
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
+  if (b_error) {
+    std::rethrow_exception(b_error);
+  }
+#else
+  tbb::parallel_invoke(a, b);
 #endif
 }
 

@@ -1,10 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "kernels/planar_clusters.h"
 
-#include <tbb/global_control.h>
-#include <tbb/parallel_invoke.h>
-#include <tbb/task_arena.h>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -418,11 +414,8 @@ AdjacentPlanarClusters adjacent_planar_clusters(const MatX3d& V, const MatX3i& F
   PlanarFaces faces;
   const auto adjacency = [&] { out.adjacency = face_adjacency(F, V.rows()); };
   const auto planes = [&] { faces = planar_faces(V, F); };
-  const size_t threads =
-      std::min(size_t(tbb::this_task_arena::max_concurrency()),
-               tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  if (threads > 1) {
-    tbb::parallel_invoke(adjacency, planes);
+  if (parallel_threads() > 1) {
+    parallel_invoke(adjacency, planes);
   } else {
     adjacency();
     planes();

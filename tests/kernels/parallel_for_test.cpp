@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace plinth {
@@ -52,6 +54,47 @@ TEST(ParallelFor, ABodysExceptionIsRethrownAfterTheLoop) {
       std::runtime_error);
   // the loop stopped handing out chunks (TBB cancels, the threads stop taking)
   EXPECT_LT(ran.load(), 100000);
+}
+
+TEST(ParallelInvoke, BothRunAtOnceWhenThereAreTwoThreads) {
+  // each waits (up to 10 s) for the other to have started: they meet only if they run at once
+  std::atomic<int> started{0};
+  std::atomic<bool> a_met{false}, b_met{false};
+  const auto meet = [&](std::atomic<bool>& met) {
+    started.fetch_add(1);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (started.load() < 2 && std::chrono::steady_clock::now() < until) {
+      std::this_thread::yield();
+    }
+    met = started.load() == 2;
+  };
+  parallel_invoke([&] { meet(a_met); }, [&] { meet(b_met); });
+  EXPECT_EQ(started.load(), 2);
+  if (parallel_threads() > 1) {
+    EXPECT_TRUE(a_met.load());
+    EXPECT_TRUE(b_met.load());
+  }
+}
+
+TEST(ParallelInvoke, AnExceptionIsRethrown) {
+  std::atomic<int> ran{0};
+  EXPECT_THROW(parallel_invoke([&] { ran.fetch_add(1); },
+                               [&] {
+                                 ran.fetch_add(1);
+                                 throw std::runtime_error("b");
+                               }),
+               std::runtime_error);
+  EXPECT_THROW(parallel_invoke([] { throw std::invalid_argument("a"); }, [] {}),
+               std::invalid_argument);
+  EXPECT_GE(ran.load(), 1);
+}
+
+TEST(ParallelThreads, AGlobalLimitCounts) {
+#ifndef PLINTH_STD_THREADS
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  EXPECT_EQ(parallel_threads(), 1u);
+#endif
+  EXPECT_GE(parallel_threads(), 1u);
 }
 
 }  // namespace
