@@ -640,13 +640,16 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
   });
 
-  // the parts (planar_faces): a coplanar patch lies in the part of its lowest face (only faces
-  // under a root change)
+  // the parts (planar_faces): a coplanar patch lies in the part of its lowest face (only the
+  // faces under a root are written: a root's entry is read by other threads meanwhile)
   const int num_parts = planar_cluster_parts(nf);
   std::vector<int32_t>& part = faces.part;
   parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
-      part[size_t(f)] = part[size_t(sets.root(f))];
+      const int32_t r = sets.root(f);
+      if (r != f) {
+        part[size_t(f)] = part[size_t(r)];
+      }
     }
   });
   // the faces of each part, ascending
