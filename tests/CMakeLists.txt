@@ -69,8 +69,8 @@ set(PLINTH_TEST_SOURCES
 
 # sanitizer builds test what their sanitizer finds most in, to keep CI in its budget:
 # ASan+UBSan the readers, caches, stores, sweeps, the command line and every kernel;
-# TSan the code that runs in parallel (the clustering kernel, the convex decomposition, the
-# reach map, the placement search and the sweep)
+# TSan the code that runs in parallel (the clustering kernel and its concurrent unions, the
+# convex decomposition, the reach map, the placement search and the sweep)
 set(PLINTH_TSAN_TEST_SOURCES
   engine/placement_test.cpp
   engine/sweep_test.cpp
@@ -78,6 +78,7 @@ set(PLINTH_TSAN_TEST_SOURCES
   kernels/parallel_for_test.cpp
   kernels/planar_clusters_test.cpp
   kernels/reach_map_test.cpp
+  kernels/union_find_test.cpp
 )
 if(PLINTH_SANITIZE MATCHES "thread")
   set(PLINTH_TEST_SOURCES ${PLINTH_TSAN_TEST_SOURCES})
