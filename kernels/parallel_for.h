@@ -28,6 +28,18 @@ struct IndexRange {
   T end() const { return hi; }
 };
 
+/// The threads the parallel loops may use here: the pool's arena within any
+/// tbb::global_control limit (this_task_arena::max_concurrency() alone ignores such a limit); in
+/// the TSan build, the plain threads each loop starts.
+inline size_t parallel_threads() {
+#ifdef PLINTH_STD_THREADS
+  return std::max(2u, std::thread::hardware_concurrency());
+#else
+  return std::min(size_t(tbb::this_task_arena::max_concurrency()),
+                  tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+#endif
+}
+
 /// body(range) over chunks covering [begin, end), none longer than `grain`, in parallel. An
 /// exception from a body stops the loop handing out chunks and is rethrown after it.
 template <typename T, typename Body>
@@ -59,9 +71,9 @@ void parallel_for_ranges(T begin, T end, T grain, const Body& body) {
       }
     }
   };
-  const unsigned threads = std::max(2u, std::thread::hardware_concurrency());
+  const size_t threads = parallel_threads();
   std::vector<std::thread> pool;
-  for (unsigned k = 1; k < threads; ++k) {
+  for (size_t k = 1; k < threads; ++k) {
     pool.emplace_back(work);
   }
   work();
@@ -93,17 +105,6 @@ void parallel_for(T begin, T end, const Body& body) {
   });
 #else
   tbb::parallel_for(begin, end, body);
-#endif
-}
-
-/// The threads the parallel loops may use here: the pool's arena within any
-/// tbb::global_control limit (this_task_arena::max_concurrency() alone ignores such a limit).
-inline size_t parallel_threads() {
-#ifdef PLINTH_STD_THREADS
-  return std::max(2u, std::thread::hardware_concurrency());
-#else
-  return std::min(size_t(tbb::this_task_arena::max_concurrency()),
-                  tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 #endif
 }
 
