@@ -92,8 +92,9 @@ struct AdjacentPlanarClusters {
   PlanarClusters clusters;  ///< planar_clusters(V, F, adjacency, options)
 };
 
-/// face_adjacency and planar_clusters of a mesh, the adjacency (a serial walk) built while
-/// planar_faces runs beside it on the TBB pool: the same results as the two calls in turn.
+/// face_adjacency and planar_clusters of a mesh: the same results as the two calls in turn.
+/// When the pool has two threads (parallel_threads), the adjacency's walk (serial) runs beside
+/// planar_faces; on one, the adjacency comes first, as before.
 AdjacentPlanarClusters adjacent_planar_clusters(const MatX3d& V, const MatX3i& F,
                                                 const PlanarClusterOptions& options = {});
 

@@ -20,33 +20,10 @@ class DisjointSets {
   /// The root (lowest id) of x's set. An entry is written only when halving changes it: a
   /// store of the same value still takes its cache line from other threads' caches, and most
   /// finds meet a face whose parent is already the root.
-  int32_t find(int32_t x) {
-    for (int32_t p = parent_[size_t(x)]; p != x; p = parent_[size_t(x)]) {
-      const int32_t g = parent_[size_t(p)];
-      if (g == p) {
-        return p;  // x's parent is the root
-      }
-      parent_[size_t(x)] = g;
-      x = g;
-    }
-    return x;
-  }
+  int32_t find(int32_t x) { return find_halving<false>(x); }
 
   /// find, safe beside concurrent_unite (see there).
-  int32_t concurrent_find(int32_t x) {
-    const auto parent = [&](int32_t y) {
-      return std::atomic_ref<int32_t>(parent_[size_t(y)]).load(std::memory_order_relaxed);
-    };
-    for (int32_t p = parent(x); p != x; p = parent(x)) {
-      const int32_t g = parent(p);
-      if (g == p) {
-        return p;
-      }
-      std::atomic_ref<int32_t>(parent_[size_t(x)]).store(g, std::memory_order_relaxed);
-      x = g;
-    }
-    return x;
-  }
+  int32_t concurrent_find(int32_t x) { return find_halving<true>(x); }
 
   /// The root of x's set, without shortening paths (safe beside other readers).
   int32_t root(int32_t x) const {
@@ -94,6 +71,31 @@ class DisjointSets {
   }
 
  private:
+  // find with path halving; kAtomic: its loads and stores relaxed atomics (concurrent_unite)
+  template <bool kAtomic>
+  int32_t find_halving(int32_t x) {
+    const auto parent = [&](int32_t y) {
+      if constexpr (kAtomic) {
+        return std::atomic_ref<int32_t>(parent_[size_t(y)]).load(std::memory_order_relaxed);
+      } else {
+        return parent_[size_t(y)];
+      }
+    };
+    for (int32_t p = parent(x); p != x; p = parent(x)) {
+      const int32_t g = parent(p);
+      if (g == p) {
+        return p;  // x's parent is the root
+      }
+      if constexpr (kAtomic) {
+        std::atomic_ref<int32_t>(parent_[size_t(x)]).store(g, std::memory_order_relaxed);
+      } else {
+        parent_[size_t(x)] = g;
+      }
+      x = g;
+    }
+    return x;
+  }
+
   std::vector<int32_t> parent_;
 };
 
