@@ -18,8 +18,9 @@ namespace plinth {
 
 /// Bump when planar_clusters can give other clusters for the same input: entries of another
 /// version are stale and rebuilt. 2: parallel parts; 3: coplanar pre-pass; 4: planes by Newton;
-/// 5: sampled part splits; 6: border merges level by level.
-inline constexpr uint32_t kPlanarClustersVersion = 6;
+/// 5: sampled part splits; 6: border merges level by level; 7: a coplanar patch's faces go to
+/// its lowest face's part even when the patch breaks the bounds.
+inline constexpr uint32_t kPlanarClustersVersion = 7;
 
 /// Bump when convex_decomposition can give other pieces for the same input.
 inline constexpr uint32_t kConvexDecompositionVersion = 1;

@@ -453,15 +453,20 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     ns = area * face_normal[size_t(f)];
   };
 
-  // the clusters, by their lowest face; a face's entry is written only when the face starts as
-  // a cluster of its own or roots a coplanar patch (first writes cost page faults)
+  // The merging works in slots: the faces renumbered part by part, in face order within each
+  // part, so that a part's records, sets and versions lie together in memory (where two parts'
+  // faces shared cache lines, each thread's writes took the lines from the other's cache).
+  // Within a part the slots order as the faces do, so ties go as in face order; the runs across
+  // part borders compare the faces themselves (see run).
+  // the clusters, by the slot of their lowest face; a slot's entry is written only when its face
+  // starts as a cluster of its own or roots a coplanar patch (first writes cost page faults)
   const std::unique_ptr<Cluster[]> clusters =
       std::make_unique_for_overwrite<Cluster[]>(static_cast<size_t>(nf));
-  DisjointSets sets(static_cast<size_t>(nf));
-  std::vector<int32_t> next(static_cast<size_t>(nf), -1);  // member lists
-  // face f as a cluster of its own
-  auto init_face = [&](int32_t f) {
-    Cluster& c = clusters[size_t(f)];
+  DisjointSets sets(static_cast<size_t>(nf));              // over slots
+  std::vector<int32_t> next(static_cast<size_t>(nf), -1);  // member lists, by face
+  // face f as a cluster of its own, in slot n
+  auto init_face = [&](int32_t f, int32_t n) {
+    Cluster& c = clusters[size_t(n)];
     face_moments(f, c.area, c.m1, c.m2, c.ns);
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
     const bool has_normal = c.area > 0;
@@ -555,10 +560,42 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
     patch_tail[size_t(r)] = f;
   }
+  // the parts (planar_faces): a coplanar patch lies in the part of its lowest face (only the
+  // faces under a root are written: a root's entry is read by other threads meanwhile)
+  const int num_parts = planar_cluster_parts(nf);
+  std::vector<int32_t>& part = faces.part;
+  parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      const int32_t r = flat.root(f);
+      if (r != f) {
+        part[size_t(f)] = part[size_t(r)];
+      }
+    }
+  });
+  // the faces of each part, ascending: face_of_slot; and slot_of_face, its inverse
+  std::vector<int64_t> part_offsets(size_t(num_parts) + 1, 0);
+  for (int32_t f = 0; f < nf; ++f) {
+    ++part_offsets[size_t(part[size_t(f)]) + 1];
+  }
+  for (size_t p = 0; p < size_t(num_parts); ++p) {
+    part_offsets[p + 1] += part_offsets[p];
+  }
+  std::vector<int32_t> face_of_slot(static_cast<size_t>(nf));
+  std::vector<int32_t> slot_of_face(static_cast<size_t>(nf));
+  {
+    std::vector<int64_t> fill(part_offsets.begin(), part_offsets.end() - 1);
+    for (int32_t f = 0; f < nf; ++f) {
+      const int32_t n = int32_t(fill[size_t(part[size_t(f)])]++);
+      face_of_slot[size_t(n)] = f;
+      slot_of_face[size_t(f)] = n;
+    }
+  }
+
   std::atomic<int64_t> patch_merges{0};
-  // the patch rooted at r as one cluster, or (when it breaks the bounds) its faces as their own
-  const auto init_patch = [&](int32_t r) {
-    Cluster& P = clusters[size_t(r)];
+  // the patch rooted at face r (in slot n) as one cluster, or (when it breaks the bounds) its
+  // faces as their own
+  const auto init_patch = [&](int32_t r, int32_t n) {
+    Cluster& P = clusters[size_t(n)];
     // the patch's moments, summed in face order
     double area = 0;
     Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
@@ -605,7 +642,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       for (int32_t f = r, g; f >= 0; f = g) {
         g = next[size_t(f)];
         next[size_t(f)] = -1;
-        init_face(f);
+        init_face(f, slot_of_face[size_t(f)]);
       }
       return;
     }
@@ -624,53 +661,27 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     P.head = r;
     P.tail = patch_tail[size_t(r)];
     for (int32_t f = next[size_t(r)]; f >= 0; f = next[size_t(f)]) {
-      sets.attach(f, r);
+      sets.attach(slot_of_face[size_t(f)], n);
     }
     patch_merges += patch_size[size_t(r)] - 1;
   };
-  // every face as a cluster of its own or as its patch's root, in one pass (a patch's other
-  // faces: their root's)
+  // every face as a cluster of its own or as its patch's root, in one pass over the slots (a
+  // patch's other faces: their root's)
   parallel_for_ranges(int32_t(0), nf, int32_t(1024), [&](const IndexRange<int32_t>& range) {
-    for (int32_t f = range.begin(); f < range.end(); ++f) {
+    for (int32_t n = range.begin(); n < range.end(); ++n) {
+      const int32_t f = face_of_slot[size_t(n)];
       if (patch_size[size_t(f)] == 1) {
-        init_face(f);
+        init_face(f, n);
       } else if (patch_size[size_t(f)] > 1) {
-        init_patch(f);
+        init_patch(f, n);
       }
     }
   });
-
-  // the parts (planar_faces): a coplanar patch lies in the part of its lowest face (only the
-  // faces under a root are written: a root's entry is read by other threads meanwhile)
-  const int num_parts = planar_cluster_parts(nf);
-  std::vector<int32_t>& part = faces.part;
-  parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
-    for (int32_t f = range.begin(); f < range.end(); ++f) {
-      const int32_t r = sets.root(f);
-      if (r != f) {
-        part[size_t(f)] = part[size_t(r)];
-      }
-    }
-  });
-  // the faces of each part, ascending
-  std::vector<int64_t> part_offsets(size_t(num_parts) + 1, 0);
-  for (int32_t f = 0; f < nf; ++f) {
-    ++part_offsets[size_t(part[size_t(f)]) + 1];
-  }
-  for (size_t p = 0; p < size_t(num_parts); ++p) {
-    part_offsets[p + 1] += part_offsets[p];
-  }
-  std::vector<int32_t> part_faces(static_cast<size_t>(nf));
-  {
-    std::vector<int64_t> fill(part_offsets.begin(), part_offsets.end() - 1);
-    for (int32_t f = 0; f < nf; ++f) {
-      part_faces[size_t(fill[size_t(part[size_t(f)])]++)] = f;
-    }
-  }
 
   // each dual-graph edge once, within its part or across a border, the parts at once. The parts
   // are the leaves of the partition's tree, numbered so that two parts split at level L (0: the
-  // last split) differ first in bit L: a border edge goes with its level
+  // last split) differ first in bit L: a border edge goes with its level. A pair within a part
+  // is of slots, one across a border of faces
   using Pairs = std::vector<std::pair<int32_t, int32_t>>;
   const int levels = std::countr_zero(unsigned(num_parts));
   std::vector<Pairs> inside(static_cast<size_t>(num_parts));
@@ -681,16 +692,18 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     inside[size_t(p)].reserve(
         size_t(3 * (part_offsets[size_t(p) + 1] - part_offsets[size_t(p)]) / 2));
     for (int64_t i = part_offsets[size_t(p)]; i < part_offsets[size_t(p) + 1]; ++i) {
-      const int32_t f = part_faces[size_t(i)];
+      const int32_t f = face_of_slot[size_t(i)];
       for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
            ++q) {
         const int32_t g = adj.neighbors[size_t(q)];
         if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g) &&
-            sets.root(f) != sets.root(g)) {
+            sets.root(int32_t(i)) != sets.root(slot_of_face[size_t(g)])) {
           const int p_g = part[size_t(g)];
-          (p_g == p ? inside[size_t(p)]
-                    : border[size_t(p)][size_t(std::bit_width(unsigned(p ^ p_g)) - 1)])
-              .emplace_back(f, g);
+          if (p_g == p) {
+            inside[size_t(p)].emplace_back(int32_t(i), slot_of_face[size_t(g)]);
+          } else {
+            border[size_t(p)][size_t(std::bit_width(unsigned(p ^ p_g)) - 1)].emplace_back(f, g);
+          }
         }
       }
     }
@@ -716,12 +729,20 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     return (uint64_t(version[size_t(lo)]) << 32) | version[size_t(hi)];
   };
 
-  // greedy merging over a set of face pairs; runs over disjoint parts may go in parallel, as
-  // they touch disjoint clusters
+  // greedy merging over a set of pairs; runs over disjoint parts may go in parallel, as they
+  // touch disjoint clusters. The pairs are of slots (within a part), or of faces (`of_faces`:
+  // across a border, where slots of two parts do not order as their faces do). Ties go by face
+  // order either way: queue entries name the pair by slots within a part, by faces across a
+  // border; a merge goes into the cluster of the lower lowest face, and a cluster's root slot
+  // is that of its lowest face
   struct Stats {
     int64_t merges = 0, exact_checks = 0, queue_pops = 0, fits = 0;
   };
-  auto run = [&](const std::vector<std::pair<int32_t, int32_t>>& pairs, Stats& out_stats) {
+  auto run = [&](const std::vector<std::pair<int32_t, int32_t>>& pairs, bool of_faces,
+                 Stats& out_stats) {
+    // a pair's id as a slot, and a root slot as the id that orders its cluster (its lowest face)
+    const auto slot = [&](int32_t id) { return of_faces ? slot_of_face[size_t(id)] : id; };
+    const auto order_id = [&](int32_t n) { return of_faces ? face_of_slot[size_t(n)] : n; };
     // (counted here and handed out at the end: the runs' Stats share cache lines, and a write
     // at every pop would bounce them between the threads)
     Stats st;
@@ -730,7 +751,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     std::vector<RadixKey> entries;
     entries.reserve(pairs.size());
     for (const auto& [f, g] : pairs) {
-      const int32_t a = find(f), b = find(g);
+      const int32_t a = find(slot(f)), b = find(slot(g));
       if (a != b) {
         const Moments M = merged(clusters[size_t(a)], clusters[size_t(b)]);
         entries.push_back(key_of({cost_of(M, key_eigenvalue(M), inv_t2), f, g}));
@@ -750,13 +771,15 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     while (!queue.empty()) {
       const Entry e = entry_of(queue.pop());
       ++st.queue_pops;
-      const int32_t a = find(e.a);
-      const int32_t b = find(e.b);
+      const int32_t a = find(slot(e.a));
+      const int32_t b = find(slot(e.b));
       if (a == b) {
         continue;
       }
-      const int32_t lo_id = std::min(a, b);
-      const int32_t hi_id = std::max(a, b);
+      // (the root slots by their clusters' lowest faces)
+      const int32_t order_a = order_id(a), order_b = order_id(b);
+      const int32_t lo_id = order_a < order_b ? a : b;
+      const int32_t hi_id = order_a < order_b ? b : a;
       const PairState* seen = known.find(pair_key(lo_id, hi_id));
       if (seen && seen->versions == versions(lo_id, hi_id) && e.cost < seen->key) {
         continue;
@@ -766,7 +789,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
                   {versions(lo_id, hi_id), std::numeric_limits<double>::infinity()});
       };
       auto requeue = [&](double key) {
-        queue.push(key_of({key, lo_id, hi_id}));
+        queue.push(key_of({key, std::min(order_a, order_b), std::max(order_a, order_b)}));
         known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), key});
       };
       Cluster& A = clusters[size_t(lo_id)];
@@ -869,7 +892,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         half = {e_cos, std::sqrt(std::max(0.0, 1 - e_cos * e_cos))};
       }
 
-      // merge the higher-numbered cluster into the lower
+      // merge the cluster of the higher lowest face into the other
       ExtremePoints extremes(m.normal);
       for (int i = 0; i < n_pts; ++i) {
         extremes.add(pts[size_t(i)], pts_id[size_t(i)]);
@@ -901,10 +924,10 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // last split up: at each level the subtrees at once (their clusters lie within them)
   std::vector<Stats> stats(size_t(2 * num_parts - 1));
   out.merges = out.coplanar_merges = patch_merges.load();
-  parallel_for(0, num_parts, [&](int p) { run(inside[size_t(p)], stats[size_t(p)]); });
+  parallel_for(0, num_parts, [&](int p) { run(inside[size_t(p)], false, stats[size_t(p)]); });
   for (int L = 0, done = num_parts; L < levels; done += num_parts >> (L + 1), ++L) {
     parallel_for(0, num_parts >> (L + 1),
-                 [&](int k) { run(across[size_t(L)][size_t(k)], stats[size_t(done + k)]); });
+                 [&](int k) { run(across[size_t(L)][size_t(k)], true, stats[size_t(done + k)]); });
   }
   for (const Stats& s : stats) {
     out.merges += s.merges;
@@ -917,7 +940,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   out.face_cluster.assign(size_t(nf), -1);
   std::vector<int32_t> id(size_t(nf), -1);
   for (int32_t f = 0; f < nf; ++f) {
-    const int32_t r = find(f);
+    const int32_t r = find(slot_of_face[size_t(f)]);
     if (id[size_t(r)] < 0) {
       id[size_t(r)] = out.num_clusters++;
     }
