@@ -23,6 +23,10 @@ target_link_libraries(place_bench PRIVATE embree)
 target_sources(cluster_bench PRIVATE vsa_peer.cpp)
 target_link_libraries(cluster_bench PRIVATE CGAL::CGAL)
 
+# the clustering's memory per triangle (a plain program: one fresh heap per run)
+add_executable(cluster_memory cluster_memory.cpp)
+target_link_libraries(cluster_memory PRIVATE plinth_engine TBB::tbb plinth_warnings)
+
 # the regression gate's workload (bench/gate.sh runs it under callgrind)
 add_executable(plinth_gate gate.cpp)
 target_link_libraries(plinth_gate PRIVATE plinth_engine TBB::tbb plinth_warnings)
