@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <map>
 #include <numbers>
 #include <random>
@@ -108,6 +109,37 @@ TEST(PlanarClusters, APatchThatCreepsPastTheSlabIsLeftToTheQueue) {
   EXPECT_LE(slab, 0.005 + 1e-12);
   // a strip that does not bend is one patch
   const Mesh flat = bent_strip(300, 0.002, 0);
+  const PlanarClusters f = cluster(flat);
+  EXPECT_EQ(f.num_clusters, 1);
+  EXPECT_EQ(f.coplanar_merges, int64_t(flat.F.rows()) - 1);
+}
+
+TEST(PlanarClusters, APatchThatCreepsAcrossPartsGoesWholeToItsLowestFacesPart) {
+  // 40,000 faces in one creeping patch, large enough for four parts: the patch (and so every
+  // face, once it is left as single faces) goes to the part of its lowest face, leaving the
+  // other three parts empty; the clusters still keep the bounds, cover every face and are the
+  // same on one thread and two
+  const Mesh m = bent_strip(20000, 0.002, 1.4e-6);
+  ASSERT_EQ(planar_cluster_parts(m.F.rows()), 4);
+  PlanarClusters one, two;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = cluster(m);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    two = cluster(m);
+  }
+  EXPECT_EQ(two.coplanar_merges, 0);
+  EXPECT_GT(two.num_clusters, 1);
+  EXPECT_EQ(one.face_cluster, two.face_cluster);
+  EXPECT_EQ(std::count(two.face_cluster.begin(), two.face_cluster.end(), -1), 0);
+  double slab, angle;
+  worst_cluster(m, two, slab, angle);
+  EXPECT_LE(slab, 0.005 + 1e-12);
+  EXPECT_LE(angle, PlanarClusterOptions{}.max_angle + 1e-12);
+  // the same strip unbent: one patch that stands, one cluster
+  const Mesh flat = bent_strip(20000, 0.002, 0);
   const PlanarClusters f = cluster(flat);
   EXPECT_EQ(f.num_clusters, 1);
   EXPECT_EQ(f.coplanar_merges, int64_t(flat.F.rows()) - 1);
