@@ -105,11 +105,13 @@ class ExtremePoints {
 void select_normals(const Eigen::Vector3d* ns, int n, const Eigen::Vector3d& normal,
                     std::array<int, 4>& out, int& n_out) {
   std::array<int, 8> order;
+  std::array<double, 8> along;  // each normal's cosine to n, worked out once
   for (int i = 0; i < n; ++i) {
     order[size_t(i)] = i;
+    along[size_t(i)] = ns[i].dot(normal);
   }
   std::sort(order.begin(), order.begin() + n,
-            [&](int a, int b) { return ns[a].dot(normal) < ns[b].dot(normal); });
+            [&](int a, int b) { return along[size_t(a)] < along[size_t(b)]; });
   n_out = std::min(n, 4);
   for (int i = 0; i < n_out; ++i) {
     out[size_t(i)] = order[size_t(i)];
