@@ -11,15 +11,16 @@
 
 namespace plinth {
 
-/// Disjoint sets over ids 0..n-1 where a set's root is its lowest id, so results never depend
-/// on the order of unions. Path halving keeps finds near O(1).
+/// Disjoint sets over ids 0..n-1 where a set's root is its lowest id (through unite and
+/// concurrent_unite), so results never depend on the order of unions; attach lets its caller
+/// choose the root. Path halving keeps finds near O(1).
 class DisjointSets {
  public:
   explicit DisjointSets(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
 
-  /// The root (lowest id) of x's set. An entry is written only when halving changes it: a
-  /// store of the same value still takes its cache line from other threads' caches, and most
-  /// finds meet a face whose parent is already the root.
+  /// The root of x's set (its lowest id, but where attach chose another). An entry is written only
+  /// when halving changes it: a store of the same value still takes its cache line from other
+  /// threads' caches, and most finds meet a face whose parent is already the root.
   int32_t find(int32_t x) { return find_halving<false>(x); }
 
   /// find, safe beside concurrent_unite (see there).
