@@ -36,8 +36,8 @@ void count(void* p, int64_t sign) {
   if (p == nullptr) {
     return;
   }
-  const int64_t now =
-      held.fetch_add(sign * int64_t(malloc_usable_size(p))) + sign * int64_t(malloc_usable_size(p));
+  const int64_t bytes = sign * int64_t(malloc_usable_size(p));
+  const int64_t now = held.fetch_add(bytes) + bytes;
   int64_t seen = peak.load();
   while (now > seen && !peak.compare_exchange_weak(seen, now)) {
   }

@@ -24,6 +24,12 @@ PlanarClusters cluster(const Mesh& m, const PlanarClusterOptions& o = {}) {
   return planar_clusters(m.V, m.F, face_adjacency(m.F, m.V.rows()), o);
 }
 
+// cluster(m) with the pool limited to `threads`
+PlanarClusters cluster_on_threads(const Mesh& m, size_t threads) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  return cluster(m);
+}
+
 // the largest slab and face angle over all clusters, recomputed from the vertices: each
 // cluster's plane fitted afresh, independent of the kernel's bookkeeping
 void worst_cluster(const Mesh& m, const PlanarClusters& c, double& slab, double& angle) {
@@ -121,15 +127,8 @@ TEST(PlanarClusters, APatchThatCreepsAcrossPartsGoesWholeToItsLowestFacesPart) {
   // same on one thread and two
   const Mesh m = bent_strip(20000, 0.002, 1.4e-6);
   ASSERT_EQ(planar_cluster_parts(m.F.rows()), 4);
-  PlanarClusters one, two;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = cluster(m);
-  }
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    two = cluster(m);
-  }
+  const PlanarClusters one = cluster_on_threads(m, 1);
+  const PlanarClusters two = cluster_on_threads(m, 2);
   EXPECT_EQ(two.coplanar_merges, 0);
   EXPECT_GT(two.num_clusters, 1);
   EXPECT_EQ(one.face_cluster, two.face_cluster);
@@ -216,15 +215,8 @@ TEST(PlanarClusters, SameClustersForOneAndTwoThreads) {
     SCOPED_TRACE(spec);
     const Model m = load_model(spec);
     ASSERT_EQ(planar_cluster_parts(m.mesh.F.rows()), parts);
-    PlanarClusters one, two;
-    {
-      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-      one = cluster(m.mesh);
-    }
-    {
-      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-      two = cluster(m.mesh);
-    }
+    const PlanarClusters one = cluster_on_threads(m.mesh, 1);
+    const PlanarClusters two = cluster_on_threads(m.mesh, 2);
     EXPECT_EQ(one.face_cluster, two.face_cluster);
     EXPECT_EQ(one.num_clusters, two.num_clusters);
     // the borders between parts keep the bounds too
