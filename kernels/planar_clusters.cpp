@@ -284,6 +284,9 @@ class PairStates {
     slots_.assign(capacity, {});
   }
 
+  // fetch the slot of a pair ahead of find
+  void prefetch(uint64_t key) const { __builtin_prefetch(&slots_[slot(key)]); }
+
   // the state of a pair, or null
   const PairState* find(uint64_t key) const {
     for (size_t i = slot(key);; i = (i + 1) & (slots_.size() - 1)) {
@@ -775,6 +778,19 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       ++st.queue_pops;
       const int32_t a = find(slot(e.a));
       const int32_t b = find(slot(e.b));
+      // the next entry's clusters and memo slot, fetched while this one is worked on (the
+      // pops go all over the part, so each would wait for its loads)
+      if (!queue.empty()) {
+        const Entry next_e = entry_of(queue.top());
+        const int32_t na = sets.root(slot(next_e.a)), nb = sets.root(slot(next_e.b));
+        __builtin_prefetch(&clusters[size_t(na)]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(na)]) + 64);
+        __builtin_prefetch(&clusters[size_t(nb)]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(nb)]) + 64);
+        if (!of_faces) {
+          known.prefetch(pair_key(std::min(na, nb), std::max(na, nb)));
+        }
+      }
       if (a == b) {
         continue;
       }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstddef>
@@ -21,18 +22,27 @@ struct RadixKey {
 
 /// A min-priority queue of 128-bit keys for monotone use (a radix heap, after Ahuja, Mehlhorn,
 /// Orlin and Tarjan): every key pushed must be at least the last key popped. Keys sit in 129
-/// buckets by the highest bit in which they differ from that last key; a pop that empties the
-/// lowest bucket takes the least key of the next non-empty one and spreads that bucket over the
-/// buckets below. Each key moves down a few times at most, over contiguous arrays, where a
-/// binary heap compares along a path of log n random slots on every pop.
+/// buckets by the highest bit in which they differ from a reference key (at or below every
+/// key in them); the lowest non-empty bucket holds the least keys. Each key moves down a few
+/// times at most, over contiguous arrays, where a binary heap compares along a path of log n
+/// random slots on every pop.
+///
+/// The least few keys wait apart, sorted: when the lowest non-empty bucket holds at most
+/// kFrontSize keys, they are sorted into the front at once (pops then take them in turn, and a
+/// key pushed at or below the front's largest goes into it in order) instead of being spread
+/// over the buckets below once per pop. A larger bucket is spread as in the plain radix heap.
 ///
 /// Pops come out in ascending key order; equal keys are interchangeable (a key is the whole
 /// item), so the order is fully determined by the keys pushed.
 class RadixQueue {
  public:
+  /// The most keys a bucket may hold to be sorted into the front whole.
+  static constexpr size_t kFrontSize = 64;
+
   /// Queue the keys of `keys` (any order); the queue must be empty.
   void assign(const std::vector<RadixKey>& keys) {
     last_ = {};
+    front_.clear();
     for (const RadixKey& k : keys) {
       put(k);
     }
@@ -41,7 +51,14 @@ class RadixQueue {
 
   /// Queue key k; k must not be below the last key popped.
   void push(const RadixKey& k) {
-    put(k);
+    if (!front_.empty() && !(last_ < k)) {
+      // (the front is sorted descending: its least key last)
+      front_.insert(std::upper_bound(front_.begin(), front_.end(), k,
+                                     [](const RadixKey& a, const RadixKey& b) { return b < a; }),
+                    k);
+    } else {
+      put(k);
+    }
     ++size_;
   }
 
@@ -51,23 +68,20 @@ class RadixQueue {
   /// The least key waiting (the queue must not be empty).
   const RadixKey& top() {
     settle();
-    return buckets_[0].back();
+    return front_.back();
   }
 
   /// Take the least key out (the queue must not be empty).
   RadixKey pop() {
     settle();
-    const RadixKey k = buckets_[0].back();
-    buckets_[0].pop_back();
-    if (buckets_[0].empty()) {
-      full_[0] &= ~uint64_t(1);
-    }
+    const RadixKey k = front_.back();
+    front_.pop_back();
     --size_;
     return k;
   }
 
  private:
-  // the bucket of key k: 0 if it equals the last key popped, else one more than the position of
+  // the bucket of key k: 0 if it equals the reference key, else one more than the position of
   // the highest bit where they differ
   size_t bucket(const RadixKey& k) const {
     if (const uint64_t x = k.hi ^ last_.hi) {
@@ -77,31 +91,44 @@ class RadixQueue {
     return x ? size_t(64 - std::countl_zero(x)) : 0;
   }
 
-  // make the least key the last one, in bucket 0, when bucket 0 is empty
+  // fill the front from the lowest non-empty bucket when it is empty
   void settle() {
-    if (!buckets_[0].empty()) {
+    if (!front_.empty()) {
       return;
     }
-    // the lowest non-empty bucket holds the least keys
-    size_t i = 0;
-    while (full_[i / 64] == 0) {
-      i += 64;
-    }
-    i += size_t(std::countr_zero(full_[i / 64]));
-    std::vector<RadixKey>& from = buckets_[i];
-    RadixKey least = from[0];
-    for (const RadixKey& k : from) {
-      if (k < least) {
-        least = k;
+    for (;;) {
+      // the lowest non-empty bucket holds the least keys
+      size_t i = 0;
+      while (full_[i / 64] == 0) {
+        i += 64;
       }
+      i += size_t(std::countr_zero(full_[i / 64]));
+      std::vector<RadixKey>& from = buckets_[i];
+      full_[i / 64] &= ~(uint64_t(1) << (i % 64));
+      if (from.size() <= kFrontSize || i == 0) {
+        // few (or all equal to the reference): sorted into the front, its largest the new
+        // reference (every key left in the buckets differs from it in the same highest bit as
+        // from the old one)
+        front_.assign(from.begin(), from.end());
+        std::sort(front_.begin(), front_.end(),
+                  [](const RadixKey& a, const RadixKey& b) { return b < a; });
+        last_ = front_.front();
+        from.clear();
+        return;
+      }
+      // many: spread below the least of them, which becomes the reference
+      RadixKey least = from[0];
+      for (const RadixKey& k : from) {
+        if (k < least) {
+          least = k;
+        }
+      }
+      last_ = least;
+      for (const RadixKey& k : from) {
+        put(k);
+      }
+      from.clear();
     }
-    // spread it below: every key of it now differs from the new last key in a lower bit
-    last_ = least;
-    full_[i / 64] &= ~(uint64_t(1) << (i % 64));
-    for (const RadixKey& k : from) {
-      put(k);
-    }
-    from.clear();
   }
 
   // file key k in its bucket
@@ -113,7 +140,8 @@ class RadixQueue {
 
   std::array<std::vector<RadixKey>, 129> buckets_;
   std::array<uint64_t, 3> full_{};  // bit b: bucket b holds keys
-  RadixKey last_;
+  std::vector<RadixKey> front_;     // the least keys, descending, all at or below last_
+  RadixKey last_;                   // the reference key: the front's largest, or the last popped
   size_t size_ = 0;
 };
 

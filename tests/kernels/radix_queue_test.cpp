@@ -71,5 +71,41 @@ TEST(RadixQueue, TheLargestKeysComeOutLast) {
   EXPECT_TRUE(queue.empty());
 }
 
+// the front: more equal keys than it takes at once, then keys pushed between the front's keys
+TEST(RadixQueue, ManyEqualKeysAndPushesIntoTheFrontComeOutInOrder) {
+  RadixQueue queue;
+  std::vector<RadixKey> keys(3 * RadixQueue::kFrontSize, RadixKey{5, 5});
+  keys.push_back({5, 9});
+  keys.push_back({7, 0});
+  queue.assign(keys);
+  for (size_t i = 0; i < 3 * RadixQueue::kFrontSize; ++i) {
+    ASSERT_EQ(queue.pop(), (RadixKey{5, 5})) << "pop " << i;
+  }
+  // {5, 9} and {7, 0} wait; pushes below, between and above them
+  queue.push({5, 6});
+  queue.push({6, 0});
+  queue.push({8, 1});
+  queue.push({5, 9});
+  const std::vector<RadixKey> expected = {{5, 6}, {5, 9}, {5, 9}, {6, 0}, {7, 0}, {8, 1}};
+  for (const RadixKey& k : expected) {
+    ASSERT_FALSE(queue.empty());
+    EXPECT_EQ(queue.top(), k);
+    EXPECT_EQ(queue.pop(), k);
+  }
+  EXPECT_TRUE(queue.empty());
+
+  // a few keys sorted into the front at once; keys pushed at or below its largest go into it
+  queue.assign({{1, 5}, {1, 1}, {1, 3}});
+  EXPECT_EQ(queue.pop(), (RadixKey{1, 1}));
+  queue.push({1, 4});
+  queue.push({1, 2});
+  queue.push({1, 6});
+  queue.push({1, 5});
+  for (const RadixKey& k : std::vector<RadixKey>{{1, 2}, {1, 3}, {1, 4}, {1, 5}, {1, 5}, {1, 6}}) {
+    EXPECT_EQ(queue.pop(), k);
+  }
+  EXPECT_TRUE(queue.empty());
+}
+
 }  // namespace
 }  // namespace plinth
