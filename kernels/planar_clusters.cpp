@@ -72,18 +72,15 @@ class ExtremePoints {
     dirs_ = {normal, u, w, (u + w).normalized()};
   }
 
-  // meet point p, known by id
+  // meet point p, known by id (without branches: which point is extreme is a coin toss)
   void add(const Eigen::Vector3d& p, int32_t id) {
     for (size_t d = 0; d < 4; ++d) {
       const double h = p.dot(dirs_[d]);
-      if (!any_ || h < lo_[d]) {
-        lo_[d] = h;
-        ids_[2 * d] = id;
-      }
-      if (!any_ || h > hi_[d]) {
-        hi_[d] = h;
-        ids_[2 * d + 1] = id;
-      }
+      const bool below = h < lo_[d], above = h > hi_[d];
+      lo_[d] = below ? h : lo_[d];
+      ids_[2 * d] = below ? id : ids_[2 * d];
+      hi_[d] = above ? h : hi_[d];
+      ids_[2 * d + 1] = above ? id : ids_[2 * d + 1];
     }
     any_ = true;
   }
@@ -96,25 +93,31 @@ class ExtremePoints {
 
  private:
   std::array<Eigen::Vector3d, 4> dirs_;
-  std::array<double, 4> lo_{}, hi_{};
+  // (the first point is below +inf and above -inf along every direction)
+  std::array<double, 4> lo_{kInf, kInf, kInf, kInf}, hi_{-kInf, -kInf, -kInf, -kInf};
   std::array<int32_t, 8> ids_{};
   bool any_ = false;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
 };
 
-// keep (as positions in `ns`) the face normals farthest from n
+// keep (as positions in `ns`) the face normals farthest from n: the (up to) 4 lowest cosines,
+// lowest first, the earlier of equals first
 void select_normals(const Eigen::Vector3d* ns, int n, const Eigen::Vector3d& normal,
                     std::array<int, 4>& out, int& n_out) {
-  std::array<int, 8> order;
-  std::array<double, 8> along;  // each normal's cosine to n, worked out once
+  std::array<double, 4> kept;  // the cosines of out[0, n_out)
+  n_out = 0;
   for (int i = 0; i < n; ++i) {
-    order[size_t(i)] = i;
-    along[size_t(i)] = ns[i].dot(normal);
-  }
-  std::sort(order.begin(), order.begin() + n,
-            [&](int a, int b) { return along[size_t(a)] < along[size_t(b)]; });
-  n_out = std::min(n, 4);
-  for (int i = 0; i < n_out; ++i) {
-    out[size_t(i)] = order[size_t(i)];
+    const double c = ns[i].dot(normal);
+    if (n_out == 4 && !(c < kept[3])) {
+      continue;
+    }
+    int t = n_out < 4 ? n_out++ : 3;
+    for (; t > 0 && c < kept[size_t(t - 1)]; --t) {
+      kept[size_t(t)] = kept[size_t(t - 1)];
+      out[size_t(t)] = out[size_t(t - 1)];
+    }
+    kept[size_t(t)] = c;
+    out[size_t(t)] = i;
   }
 }
 
