@@ -51,67 +51,71 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   adj.edge_face_offsets.reserve(size_t(3 * nf / 2 + 65));
   adj.edge_face_offsets.push_back(0);
 
-  // each vertex a pairs with neighbours b > a: (b, face, side of the face) entries, grouped
-  // into edges; a vertex has few, so they are sorted by insertion
-  struct Side {
-    int32_t b, f, k;  // k: the side (F(f, k), F(f, k + 1)) of f, or -1: f repeats a vertex
-    bool operator<(const Side& o) const { return b != o.b ? b < o.b : f < o.f; }
-  };
-  std::vector<Side> sides;
+  // each vertex a pairs with neighbours b > a: (b, face, side of the face) entries packed as
+  // b << 32 | f << 2 | k, grouped into edges; a vertex has few, so they are sorted by insertion.
+  // k is the side (F(f, k), F(f, k + 1)) of f, or 3 where f repeats a vertex. A face's two
+  // other vertices are both written and kept where above a, without a branch: with scanned
+  // vertex ids the tests go either way at random
+  if (nf >= (int64_t(1) << 30)) {
+    throw std::invalid_argument("face_adjacency: more than 2^30 faces");
+  }
+  std::vector<uint64_t> sides;
   const int64_t nnz = VF->p[num_vertices];
   for (int64_t a = 0; a < num_vertices; ++a) {
-    sides.clear();
-    for (int64_t q = VF->p[a]; q < VF->p[a + 1]; ++q) {
+    const int64_t q0 = VF->p[a], q1 = VF->p[a + 1];
+    sides.resize(size_t(2 * (q1 - q0) + 1));
+    size_t n = 0;
+    for (int64_t q = q0; q < q1; ++q) {
       const int32_t f = static_cast<int32_t>(VF->i[q]);
       // the faces a few entries on, fetched ahead: the walk meets them out of order
       if (q + 16 < nnz) {
         __builtin_prefetch(&F(VF->i[q + 16], 0));
       }
       // a face listing a twice appears twice in the column: take it once
-      if (q > VF->p[a] && VF->i[q - 1] == f) {
+      if (q > q0 && VF->i[q - 1] == f) {
         continue;
       }
       const int32_t v[3] = {F(f, 0), F(f, 1), F(f, 2)};
       const bool degenerate = v[0] == v[1] || v[1] == v[2] || v[0] == v[2];
-      const int i = v[0] == a ? 0 : (v[1] == a ? 1 : 2);
-      int32_t last = -1;
-      for (int k = 0; k < 3; ++k) {
-        const int32_t b = v[k];
-        if (b > a && b != last) {
-          // b follows a: side i; a follows b: side k
-          sides.push_back({b, f, degenerate ? -1 : (k == (i + 1) % 3 ? i : k)});
-          last = b;
-        }
-      }
+      // the first place of a; b1 follows a (side i), b2 precedes it (side i + 2)
+      const int i = int(v[0] != a) * (1 + int(v[1] != a));
+      const int i1 = i == 2 ? 0 : i + 1, i2 = i == 0 ? 2 : i - 1;
+      const int32_t b1 = v[i1], b2 = v[i2];
+      const uint64_t face = uint64_t(uint32_t(f)) << 2;
+      sides[n] = (uint64_t(uint32_t(b1)) << 32) | face | uint64_t(degenerate ? 3 : i);
+      n += size_t(b1 > a);
+      sides[n] = (uint64_t(uint32_t(b2)) << 32) | face | uint64_t(degenerate ? 3 : i2);
+      n += size_t(b2 > a && b2 != b1);
     }
-    for (size_t s = 1; s < sides.size(); ++s) {
-      const Side x = sides[s];
+    for (size_t s = 1; s < n; ++s) {
+      const uint64_t x = sides[s];
       size_t t = s;
       for (; t > 0 && x < sides[t - 1]; --t) {
         sides[t] = sides[t - 1];
       }
       sides[t] = x;
     }
-    for (size_t s = 0; s < sides.size();) {
-      const int32_t b = sides[s].b;
+    for (size_t s = 0; s < n;) {
+      const int32_t b = int32_t(sides[s] >> 32);
       const int32_t e = static_cast<int32_t>(adj.edge_vertices.size());
       adj.edge_vertices.push_back({static_cast<int32_t>(a), b});
-      for (; s < sides.size() && sides[s].b == b; ++s) {
-        const int32_t f = sides[s].f;
-        if (s > 0 && sides[s - 1].b == b && sides[s - 1].f == f) {
+      for (; s < n && int32_t(sides[s] >> 32) == b; ++s) {
+        if (s > 0 && sides[s - 1] == sides[s]) {
           continue;  // a face repeating a vertex lists the edge twice
         }
+        const int32_t f = int32_t(uint32_t(sides[s]) >> 2);
+        const int k = int(sides[s] & 3);
         adj.edge_faces.push_back(f);
-        if (sides[s].k >= 0) {
-          adj.face_edges[size_t(3 * f + sides[s].k)] = e;
+        if (k < 3) {
+          adj.face_edges[size_t(3 * f + k)] = e;
           continue;
         }
         // a face that repeats a vertex: every side on (a, b) is this edge
-        for (int k = 0; k < 3; ++k) {
-          const int32_t u = F(f, k);
-          const int32_t w = F(f, (k + 1) % 3);
+        for (int j = 0; j < 3; ++j) {
+          const int32_t u = F(f, j);
+          const int32_t w = F(f, (j + 1) % 3);
           if ((u == a && w == b) || (u == b && w == a)) {
-            adj.face_edges[size_t(3 * f + k)] = e;
+            adj.face_edges[size_t(3 * f + j)] = e;
           }
         }
       }
