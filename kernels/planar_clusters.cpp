@@ -785,7 +785,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       // pops go all over the part, so each would wait for its loads)
       if (!queue.empty()) {
         const Entry next_e = entry_of(queue.top());
-        const int32_t na = sets.root(slot(next_e.a)), nb = sets.root(slot(next_e.b));
+        // (a parent is mostly the root, or a step from it; the walk to the root is left to find)
+        const int32_t na = sets.parent(slot(next_e.a)), nb = sets.parent(slot(next_e.b));
         __builtin_prefetch(&clusters[size_t(na)]);
         __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(na)]) + 64);
         __builtin_prefetch(&clusters[size_t(nb)]);

@@ -34,6 +34,9 @@ class DisjointSets {
     return x;
   }
 
+  /// x's parent (x itself at a root): the first step towards its root, for fetching ahead.
+  int32_t parent(int32_t x) const { return parent_[size_t(x)]; }
+
   /// Join the sets of a and b; returns the joined set's root.
   int32_t unite(int32_t a, int32_t b) {
     a = find(a);
