@@ -55,7 +55,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   // b << 32 | f << 2 | k, grouped into edges; a vertex has few, so they are sorted by insertion.
   // k is the side (F(f, k), F(f, k + 1)) of f, or 3 where f repeats a vertex. A face's two
   // other vertices are both written and kept where above a, without a branch: with scanned
-  // vertex ids the tests go either way at random
+  // vertex ids the tests go either way at random. (A face id has 30 bits of the key.)
   if (nf >= (int64_t(1) << 30)) {
     throw std::invalid_argument("face_adjacency: more than 2^30 faces");
   }

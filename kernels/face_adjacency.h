@@ -37,8 +37,9 @@ struct FaceAdjacency {
 /// its higher-numbered neighbours to enumerate each edge once. This costs O(F log d) for vertex
 /// degree d, and avoids the sparse product F·Fᵀ.
 ///
-/// F: #F by 3 vertex indices in [0, num_vertices). Faces that repeat a vertex get -1 for the
-/// degenerate edge and still join the dual graph through their other edges.
+/// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^30 faces (else
+/// std::invalid_argument). Faces that repeat a vertex get -1 for the degenerate edge and still
+/// join the dual graph through their other edges.
 FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices);
 
 }  // namespace plinth

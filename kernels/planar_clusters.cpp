@@ -76,7 +76,8 @@ class ExtremePoints {
   void add(const Eigen::Vector3d& p, int32_t id) {
     for (size_t d = 0; d < 4; ++d) {
       const double h = p.dot(dirs_[d]);
-      const bool below = h < lo_[d], above = h > hi_[d];
+      const bool below = h < lo_[d];
+      const bool above = h > hi_[d];
       lo_[d] = below ? h : lo_[d];
       ids_[2 * d] = below ? id : ids_[2 * d];
       hi_[d] = above ? h : hi_[d];
@@ -92,12 +93,12 @@ class ExtremePoints {
   }
 
  private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
   std::array<Eigen::Vector3d, 4> dirs_;
   // (the first point is below +inf and above -inf along every direction)
   std::array<double, 4> lo_{kInf, kInf, kInf, kInf}, hi_{-kInf, -kInf, -kInf, -kInf};
   std::array<int32_t, 8> ids_{};
   bool any_ = false;
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
 };
 
 // keep (as positions in `ns`) the face normals farthest from n: the (up to) 4 lowest cosines,
@@ -791,7 +792,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(na)]) + 64);
         __builtin_prefetch(&clusters[size_t(nb)]);
         __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(nb)]) + 64);
-        if (!of_faces) {
+        if (!of_faces) {  // (across a border the memo's pairs order by faces, not slots)
           known.prefetch(pair_key(std::min(na, nb), std::max(na, nb)));
         }
       }
