@@ -63,7 +63,10 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   const int64_t nnz = VF->p[num_vertices];
   for (int64_t a = 0; a < num_vertices; ++a) {
     const int64_t q0 = VF->p[a], q1 = VF->p[a + 1];
-    sides.resize(size_t(2 * (q1 - q0) + 1));
+    // (room for two sides a face entry, grown only: a shrink and regrow would refill it)
+    if (sides.size() < size_t(2 * (q1 - q0) + 1)) {
+      sides.resize(size_t(2 * (q1 - q0) + 1));
+    }
     size_t n = 0;
     for (int64_t q = q0; q < q1; ++q) {
       const int32_t f = static_cast<int32_t>(VF->i[q]);

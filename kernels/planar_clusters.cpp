@@ -752,6 +752,11 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // a pair's id as a slot, and a root slot as the id that orders its cluster (its lowest face)
     const auto slot = [&](int32_t id) { return of_faces ? slot_of_face[size_t(id)] : id; };
     const auto order_id = [&](int32_t n) { return of_faces ? face_of_slot[size_t(n)] : n; };
+    // the memo's key of two root slots, the one of the lower lowest face first (as lo_id, hi_id
+    // below)
+    const auto memo_key = [&](int32_t a, int32_t b) {
+      return order_id(a) < order_id(b) ? pair_key(a, b) : pair_key(b, a);
+    };
     // (counted here and handed out at the end: the runs' Stats share cache lines, and a write
     // at every pop would bounce them between the threads)
     Stats st;
@@ -792,9 +797,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(na)]) + 64);
         __builtin_prefetch(&clusters[size_t(nb)]);
         __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(nb)]) + 64);
-        if (!of_faces) {  // (across a border the memo's pairs order by faces, not slots)
-          known.prefetch(pair_key(std::min(na, nb), std::max(na, nb)));
-        }
+        known.prefetch(memo_key(na, nb));
       }
       if (a == b) {
         continue;
