@@ -35,7 +35,9 @@ struct FaceAdjacency {
 /// Uses the face-vertex incidence matrix through CXSparse: Fᵀ (vertices x faces) is the index
 /// buffer itself, and its transpose lists the faces of each vertex; each vertex then pairs with
 /// its higher-numbered neighbours to enumerate each edge once. This costs O(F log d) for vertex
-/// degree d, and avoids the sparse product F·Fᵀ.
+/// degree d, and avoids the sparse product F·Fᵀ. The vertices are walked in runs, and the dual
+/// graph built face by face, on the parallel pool; the arrays are the same for any number of
+/// threads.
 ///
 /// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^30 faces (else
 /// std::invalid_argument). Faces that repeat a vertex get -1 for the degenerate edge and still
