@@ -177,7 +177,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   // different runs, and threads setting them at once would share the cache lines). The edges
   // come out the same for any number of runs, in (first vertex, second vertex) order
   const int64_t nnz = VF->p[num_vertices];
-  const int64_t kEntriesPerRun = 16384;
+  const int64_t kEntriesPerRun = 8192;
   const int64_t num_runs =
       parallel_threads() > 1 ? std::clamp<int64_t>(nnz / kEntriesPerRun, 1, 64) : 1;
   // run r: the vertices from first[r], splitting the face entries about evenly
