@@ -417,8 +417,8 @@ PlanarClusters planar_clusters(const MatX3d& V, const MatX3i& F, const FaceAdjac
 
 AdjacentPlanarClusters adjacent_planar_clusters(const MatX3d& V, const MatX3i& F,
                                                 const PlanarClusterOptions& options) {
-  // the adjacency (serial) beside the faces' planes and parts (which need no adjacency); on
-  // one thread the planes come second, fresh in the cache for the clustering
+  // the adjacency beside the faces' planes and parts (which need no adjacency), each a
+  // parallel loop; on one thread the planes come second, fresh in the cache for the clustering
   AdjacentPlanarClusters out;
   PlanarFaces faces;
   const auto adjacency = [&] { out.adjacency = face_adjacency(F, V.rows()); };

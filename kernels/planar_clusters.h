@@ -93,8 +93,9 @@ struct AdjacentPlanarClusters {
 };
 
 /// face_adjacency and planar_clusters of a mesh: the same results as the two calls in turn.
-/// When the pool has two threads (parallel_threads), the adjacency's walk (serial) runs beside
-/// planar_faces; on one, the adjacency comes first, as before.
+/// When the pool has two threads or more (parallel_threads), the adjacency runs beside
+/// planar_faces, both on the pool (a thread done with one helps with the other); on one, the
+/// adjacency comes first.
 AdjacentPlanarClusters adjacent_planar_clusters(const MatX3d& V, const MatX3i& F,
                                                 const PlanarClusterOptions& options = {});
 
