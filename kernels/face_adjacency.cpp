@@ -144,8 +144,9 @@ int distinct_edges(const std::vector<int32_t>& face_edges, int64_t f, std::array
 
 FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   const int64_t nf = F.rows();
-  if (nf >= (int64_t(1) << 30)) {
-    throw std::invalid_argument("face_adjacency: more than 2^30 faces");
+  // (so that a face side's place 3 f + k, and every edge number, fit 31 bits)
+  if (nf >= (int64_t(1) << 29)) {
+    throw std::invalid_argument("face_adjacency: 2^29 faces or more");
   }
   FaceAdjacency adj;
   adj.face_edges.assign(static_cast<size_t>(3 * nf), -1);
