@@ -238,8 +238,8 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   const auto valence = [&](int32_t e) { return adj.edge_valence(size_t(e)); };
   const auto interior = [&](int64_t f) {
     const int32_t* e = &adj.face_edges[size_t(3 * f)];
-    return (e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0) &&
-           (valence(e[0]) == 2) & (valence(e[1]) == 2) & (valence(e[2]) == 2);
+    return e[0] >= 0 && e[1] >= 0 && e[2] >= 0 && valence(e[0]) == 2 && valence(e[1]) == 2 &&
+           valence(e[2]) == 2;
   };
   adj.neighbor_offsets.resize(static_cast<size_t>(nf + 1));
   adj.neighbor_offsets[0] = 0;

@@ -69,12 +69,13 @@ set(PLINTH_TEST_SOURCES
 
 # sanitizer builds test what their sanitizer finds most in, to keep CI in its budget:
 # ASan+UBSan the readers, caches, stores, sweeps, the command line and every kernel;
-# TSan the code that runs in parallel (the clustering kernel and its concurrent unions, the
-# convex decomposition, the reach map, the placement search and the sweep)
+# TSan the code that runs in parallel (the face adjacency, the clustering kernel and its
+# concurrent unions, the convex decomposition, the reach map, the placement search and the sweep)
 set(PLINTH_TSAN_TEST_SOURCES
   engine/placement_test.cpp
   engine/sweep_test.cpp
   kernels/convex_decomposition_test.cpp
+  kernels/face_adjacency_test.cpp
   kernels/parallel_for_test.cpp
   kernels/planar_clusters_test.cpp
   kernels/reach_map_test.cpp
