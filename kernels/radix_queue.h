@@ -21,11 +21,16 @@ struct RadixKey {
 };
 
 /// A min-priority queue of 128-bit keys for monotone use (a radix heap, after Ahuja, Mehlhorn,
-/// Orlin and Tarjan): every key pushed must be at least the last key popped. Keys sit in 129
-/// buckets by the highest bit in which they differ from a reference key (at or below every
-/// key in them); the lowest non-empty bucket holds the least keys. Each key moves down a few
-/// times at most, over contiguous arrays, where a binary heap compares along a path of log n
-/// random slots on every pop.
+/// Orlin and Tarjan, with 16-way buckets): every key pushed must be at least the last key
+/// popped. A key is read as 32 hexadecimal digits; it sits in the bucket of the highest digit in
+/// which it differs from a reference key (at or below every key in the buckets) and of its value
+/// there, or in bucket 0 when it equals the reference. Buckets order as their keys do (a lower
+/// digit first, then a lower value), so the lowest non-empty bucket holds the least keys. When
+/// that bucket is spread below its least key, its keys all share that key's digits down to the
+/// bucket's, so they move at least one digit down: each key moves a few times at most, over
+/// contiguous arrays, where a binary heap compares along a path of log n random slots on every
+/// pop. (Buckets by the highest differing bit, 129 of them, moved each key more often: the YCB
+/// mug's queue operations of one clustering, replayed, took 2.4-2.5 ms against 2.0 ms.)
 ///
 /// The least few keys wait apart, sorted: when the lowest non-empty bucket holds at most
 /// kFrontSize keys, they are sorted into the front at once (pops then take them in turn, and a
@@ -81,14 +86,27 @@ class RadixQueue {
   }
 
  private:
-  // the bucket of key k: 0 if it equals the reference key, else one more than the position of
-  // the highest bit where they differ
+  static constexpr int kDigitBits = 4;
+  static constexpr size_t kRadix = size_t(1) << kDigitBits;
+  static constexpr size_t kBuckets = 1 + (128 / kDigitBits) * kRadix;
+
+  // the bucket of key k: 0 if it equals the reference key, else 1 + 16 d + v for the highest
+  // digit d where they differ and k's value v there
   size_t bucket(const RadixKey& k) const {
+    // the highest bit where they differ
+    int bit;
     if (const uint64_t x = k.hi ^ last_.hi) {
-      return size_t(128 - std::countl_zero(x));
+      bit = 127 - std::countl_zero(x);
+    } else if (const uint64_t y = k.lo ^ last_.lo) {
+      bit = 63 - std::countl_zero(y);
+    } else {
+      return 0;
     }
-    const uint64_t x = k.lo ^ last_.lo;
-    return x ? size_t(64 - std::countl_zero(x)) : 0;
+    // its digit, and k's value there
+    const int digit = bit / kDigitBits;
+    const int shift = digit * kDigitBits;
+    const uint64_t value = (shift >= 64 ? k.hi >> (shift - 64) : k.lo >> shift) & (kRadix - 1);
+    return 1 + size_t(digit) * kRadix + size_t(value);
   }
 
   // fill the front from the lowest non-empty bucket when it is empty
@@ -107,7 +125,8 @@ class RadixQueue {
       full_[i / 64] &= ~(uint64_t(1) << (i % 64));
       if (from.size() <= kFrontSize || i == 0) {
         // few (or all equal to the reference): sorted into the front, its largest the new
-        // reference (every key left in the buckets differs from it in the same highest bit as
+        // reference (it shares the old one's digits above the bucket's, and every key left in
+        // the buckets differs from it in the same highest digit, with the same value there, as
         // from the old one)
         front_.assign(from.begin(), from.end());
         std::sort(front_.begin(), front_.end(),
@@ -138,10 +157,10 @@ class RadixQueue {
     full_[b / 64] |= uint64_t(1) << (b % 64);
   }
 
-  std::array<std::vector<RadixKey>, 129> buckets_;
-  std::array<uint64_t, 3> full_{};  // bit b: bucket b holds keys
-  std::vector<RadixKey> front_;     // the least keys, descending, all at or below last_
-  RadixKey last_;                   // the reference key: the front's largest, or the last popped
+  std::array<std::vector<RadixKey>, kBuckets> buckets_;
+  std::array<uint64_t, (kBuckets + 63) / 64> full_{};  // bit b: bucket b holds keys
+  std::vector<RadixKey> front_;  // the least keys, descending, all at or below last_
+  RadixKey last_;                // the reference key: the front's largest, or the last popped
   size_t size_ = 0;
 };
 

@@ -58,6 +58,53 @@ TEST(RadixQueue, PopsInTheOrderOfABinaryHeapUnderMonotonePushes) {
   }
 }
 
+// keys that first differ at each of the 32 hexadecimal digits in turn: more of them than the
+// front takes, so each group is spread digit by digit down to its last, with pushes above the key
+// just popped that differ from it only in those low digits
+TEST(RadixQueue, KeysDifferingFromEachDigitDownComeOutInOrder) {
+  std::mt19937_64 rng(11);
+  for (int digit = 0; digit < 32; ++digit) {
+    // random bits at and below the digit, the rest of the key shared
+    const int low_bits = 4 * (digit + 1);
+    const auto ones = [](int bits) {
+      return bits >= 64 ? ~uint64_t(0) : bits <= 0 ? 0 : (uint64_t(1) << bits) - 1;
+    };
+    const RadixKey mask{ones(low_bits - 64), ones(low_bits)};
+    const RadixKey base{rng(), rng()};
+    const auto vary = [&](const RadixKey& k) {
+      return RadixKey{(k.hi & ~mask.hi) | (rng() & mask.hi), (k.lo & ~mask.lo) | (rng() & mask.lo)};
+    };
+    std::vector<RadixKey> keys;
+    for (size_t i = 0; i < 6 * RadixQueue::kFrontSize; ++i) {
+      keys.push_back(vary(base));
+    }
+    // (a few equal keys too)
+    keys.push_back(keys[0]);
+    keys.push_back(keys[1]);
+    RadixQueue queue;
+    queue.assign(keys);
+    std::priority_queue<RadixKey, std::vector<RadixKey>,
+                        decltype([](auto& a, auto& b) { return b < a; })>
+        heap(keys.begin(), keys.end());
+    int pops = 0;
+    while (!heap.empty()) {
+      ASSERT_FALSE(queue.empty());
+      ASSERT_EQ(queue.top(), heap.top()) << "digit " << digit << ", pop " << pops;
+      const RadixKey k = queue.pop();
+      ASSERT_EQ(k, heap.top()) << "digit " << digit << ", pop " << pops;
+      heap.pop();
+      ++pops;
+      // now and then a key above the popped one, in the same low digits
+      const RadixKey up = vary(k);
+      if (pops < 2000 && pops % 3 == 0 && !(up < k)) {
+        queue.push(up);
+        heap.push(up);
+      }
+    }
+    EXPECT_TRUE(queue.empty());
+  }
+}
+
 TEST(RadixQueue, TheLargestKeysComeOutLast) {
   RadixQueue queue;
   const uint64_t top = ~uint64_t(0);
