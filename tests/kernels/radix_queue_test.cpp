@@ -6,12 +6,48 @@
 #include <algorithm>
 #include <queue>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace plinth {
 namespace {
 
+// `keys` queued, then popped until none is left, each pop (and the top before it) checked
+// against a binary heap's; after each pop the keys pushes(popped key, pops so far) returns (none
+// below the popped key) go into both. Returns the number of pops
+template <typename Pushes>
+int pops_match_a_heap(const std::vector<RadixKey>& keys, const Pushes& pushes,
+                      const std::string& what) {
+  RadixQueue queue;
+  queue.assign(keys);
+  std::priority_queue<RadixKey, std::vector<RadixKey>,
+                      decltype([](auto& a, auto& b) { return b < a; })>
+      heap(keys.begin(), keys.end());
+  int pops = 0;
+  while (!heap.empty()) {
+    EXPECT_FALSE(queue.empty()) << what << ", pop " << pops;
+    if (queue.empty()) {
+      return pops;
+    }
+    EXPECT_EQ(queue.top(), heap.top()) << what << ", pop " << pops;
+    const RadixKey k = queue.pop();
+    EXPECT_EQ(k, heap.top()) << what << ", pop " << pops;
+    if (k != heap.top()) {
+      return pops;
+    }
+    heap.pop();
+    ++pops;
+    for (const RadixKey& up : pushes(k, pops)) {
+      queue.push(up);
+      heap.push(up);
+    }
+  }
+  EXPECT_TRUE(queue.empty()) << what;
+  return pops;
+}
+
 // a random workload of the clustering's kind: keys in, then pops, each followed now and then by
-// pushes of keys above the one just popped; a binary heap gives the order the queue must match
+// pushes of keys above the one just popped
 TEST(RadixQueue, PopsInTheOrderOfABinaryHeapUnderMonotonePushes) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 20; ++trial) {
@@ -21,20 +57,9 @@ TEST(RadixQueue, PopsInTheOrderOfABinaryHeapUnderMonotonePushes) {
     for (int i = 0; i < 2000; ++i) {
       keys.push_back({rng() % spread, rng() % 64});
     }
-    RadixQueue queue;
-    queue.assign(keys);
-    std::priority_queue<RadixKey, std::vector<RadixKey>,
-                        decltype([](auto& a, auto& b) { return b < a; })>
-        heap(keys.begin(), keys.end());
-    int pops = 0;
-    while (!heap.empty()) {
-      ASSERT_FALSE(queue.empty());
-      ASSERT_EQ(queue.top(), heap.top()) << "trial " << trial << ", pop " << pops;
-      const RadixKey k = queue.pop();
-      ASSERT_EQ(k, heap.top());
-      heap.pop();
-      ++pops;
-      // pushes at or above the popped key: equal, same hi, or higher hi
+    // pushes at or above the popped key: equal, same hi, or higher hi
+    const auto pushes = [&](const RadixKey& k, int pops) {
+      std::vector<RadixKey> ups;
       for (uint64_t n = rng() % 3; n > 0; --n) {
         RadixKey up = k;
         switch (rng() % 3) {
@@ -48,13 +73,12 @@ TEST(RadixQueue, PopsInTheOrderOfABinaryHeapUnderMonotonePushes) {
             up.lo = rng();
         }
         if (pops < 10000) {
-          queue.push(up);
-          heap.push(up);
+          ups.push_back(up);
         }
       }
-    }
-    EXPECT_TRUE(queue.empty());
-    EXPECT_GE(pops, 2000);
+      return ups;
+    };
+    EXPECT_GE(pops_match_a_heap(keys, pushes, "trial " + std::to_string(trial)), 2000);
   }
 }
 
@@ -81,27 +105,13 @@ TEST(RadixQueue, KeysDifferingFromEachDigitDownComeOutInOrder) {
     // (a few equal keys too)
     keys.push_back(keys[0]);
     keys.push_back(keys[1]);
-    RadixQueue queue;
-    queue.assign(keys);
-    std::priority_queue<RadixKey, std::vector<RadixKey>,
-                        decltype([](auto& a, auto& b) { return b < a; })>
-        heap(keys.begin(), keys.end());
-    int pops = 0;
-    while (!heap.empty()) {
-      ASSERT_FALSE(queue.empty());
-      ASSERT_EQ(queue.top(), heap.top()) << "digit " << digit << ", pop " << pops;
-      const RadixKey k = queue.pop();
-      ASSERT_EQ(k, heap.top()) << "digit " << digit << ", pop " << pops;
-      heap.pop();
-      ++pops;
-      // now and then a key above the popped one, in the same low digits
+    // now and then a key above the popped one, in the same low digits
+    const auto pushes = [&](const RadixKey& k, int pops) {
       const RadixKey up = vary(k);
-      if (pops < 2000 && pops % 3 == 0 && !(up < k)) {
-        queue.push(up);
-        heap.push(up);
-      }
-    }
-    EXPECT_TRUE(queue.empty());
+      return pops < 2000 && pops % 3 == 0 && !(up < k) ? std::vector<RadixKey>{up}
+                                                       : std::vector<RadixKey>{};
+    };
+    EXPECT_GE(pops_match_a_heap(keys, pushes, "digit " + std::to_string(digit)), int(keys.size()));
   }
 }
 
