@@ -87,11 +87,13 @@ class RadixQueue {
 
  private:
   static constexpr int kDigitBits = 4;
+  // (whole digits only: the highest one's buckets must lie inside the array)
+  static_assert(128 % kDigitBits == 0);
   static constexpr size_t kRadix = size_t(1) << kDigitBits;
   static constexpr size_t kBuckets = 1 + (128 / kDigitBits) * kRadix;
 
-  // the bucket of key k: 0 if it equals the reference key, else 1 + 16 d + v for the highest
-  // digit d where they differ and k's value v there
+  // the bucket of key k: 0 if it equals the reference key, else 1 + kRadix d + v for the
+  // highest digit d where they differ and k's value v there
   size_t bucket(const RadixKey& k) const {
     // the highest bit where they differ
     int bit;
