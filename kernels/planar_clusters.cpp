@@ -39,8 +39,8 @@ struct Sym3 {
 };
 
 // what a cluster carries: exact moments, and conservative bounds for the planarity tests
-// (no default values: every field is set from its first face, in parallel). Four cache lines,
-// the moments (all a queue key reads) in the first two
+// (no default values: every field is set from its first face, in parallel). The moments (all a
+// queue key reads) in the first two cache lines
 struct alignas(64) Cluster {
   double area;
   Eigen::Vector3d m1;  // ∫ p dA
@@ -52,75 +52,10 @@ struct alignas(64) Cluster {
   double radius;  // |p - centroid| <= radius over the vertices
   // face normals lie within angle h of the normal, kept as cos h and sin h (no trigonometry)
   double cos_h, sin_h;
-  // a few of the cluster's own vertices and face normals, the extreme ones: the spread and
-  // angle over them bound the merged values from below, so a hopeless merge is refused in O(1)
-  std::array<int32_t, 8> support;  // vertex ids
-  std::array<int32_t, 4> normals;  // face ids
-  int32_t head, tail;              // member faces, linked through `next`
-  int8_t n_support, n_normals;
-  bool has_normals;  // false: no face with a normal yet
+  int32_t head, tail;  // member faces, linked through `next`
+  bool has_normals;    // false: no face with a normal yet
 };
 static_assert(sizeof(Cluster) == 256);
-
-// the points extreme along a plane's normal and three directions in the plane, met one at a
-// time (the first of equals kept)
-class ExtremePoints {
- public:
-  explicit ExtremePoints(const Eigen::Vector3d& normal) {
-    const Eigen::Vector3d u = normal.unitOrthogonal();
-    const Eigen::Vector3d w = normal.cross(u);
-    dirs_ = {normal, u, w, (u + w).normalized()};
-  }
-
-  // meet point p, known by id (without branches: which point is extreme is a coin toss)
-  void add(const Eigen::Vector3d& p, int32_t id) {
-    for (size_t d = 0; d < 4; ++d) {
-      const double h = p.dot(dirs_[d]);
-      const bool below = h < lo_[d];
-      const bool above = h > hi_[d];
-      lo_[d] = below ? h : lo_[d];
-      ids_[2 * d] = below ? id : ids_[2 * d];
-      hi_[d] = above ? h : hi_[d];
-      ids_[2 * d + 1] = above ? id : ids_[2 * d + 1];
-    }
-    any_ = true;
-  }
-
-  // the ids kept (lowest and highest along each direction), into out; returns their number
-  int32_t write(std::array<int32_t, 8>& out) const {
-    out = ids_;
-    return any_ ? 8 : 0;
-  }
-
- private:
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::array<Eigen::Vector3d, 4> dirs_;
-  // (the first point is below +inf and above -inf along every direction)
-  std::array<double, 4> lo_{kInf, kInf, kInf, kInf}, hi_{-kInf, -kInf, -kInf, -kInf};
-  std::array<int32_t, 8> ids_{};
-  bool any_ = false;
-};
-
-// keep (as positions in `ns`) the face normals farthest from n: the (up to) 4 lowest cosines,
-// lowest first, the earlier of equals first
-void select_normals(const Eigen::Vector3d* ns, int n, const Eigen::Vector3d& normal,
-                    std::array<int, 4>& out, int& n_out) {
-  std::array<double, 4> kept;  // the cosines of out[0, n_out)
-  n_out = 0;
-  for (int i = 0; i < n; ++i) {
-    const double c = ns[i].dot(normal);
-    if (n_out == 4 && !(c < kept[3])) {
-      continue;
-    }
-    int t = n_out < 4 ? n_out++ : 3;
-    for (; t > 0 && c < kept[size_t(t - 1)]; --t) {
-      kept[size_t(t)] = kept[size_t(t - 1)];
-      out[size_t(t)] = out[size_t(t - 1)];
-    }
-    kept[size_t(t)] = c;
-    out[size_t(t)] = i;
-  }
-}
 
 // summed area moments about their centroid: what a merge's queue key and its plane fit need
 struct Moments {
@@ -489,12 +424,6 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // a face without a plane of its own bounds its slab by the radius
     c.lo = has_normal ? 0.0 : -c.radius;
     c.hi = has_normal ? 0.0 : c.radius;
-    for (int k = 0; k < 3; ++k) {
-      c.support[size_t(k)] = F(f, k);
-    }
-    c.n_support = 3;
-    c.normals[0] = f;
-    c.n_normals = has_normal ? 1 : 0;
     c.head = c.tail = f;
   };
   auto find = [&](int32_t x) { return sets.find(x); };
@@ -506,11 +435,11 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // goes on from it
   auto key_eigenvalue = [](const Moments& M) { return smallest_eigenvalue_from_below(M, 0.0, 3); };
 
-  // scan members: the exact slab interval and squared radius about (n, c), and the largest
-  // face angle
-  auto scan = [&](const Cluster& X, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double& lo,
+  // scan the member list from face `head`: the exact slab interval and squared radius about
+  // (n, c), and the largest face angle
+  auto scan = [&](int32_t head, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double& lo,
                   double& hi, double& radius2, double& min_cos) {
-    for (int32_t f = X.head; f >= 0; f = next[size_t(f)]) {
+    for (int32_t f = head; f >= 0; f = next[size_t(f)]) {
       for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3d p = V.row(F(f, k)).transpose() - c;
         const double h = n.dot(p);
@@ -620,32 +549,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       ns += f_ns;
     }
     const Fit m = fit(moments_of(area, m1, m2, ns), 0.0, inv_t2);
-    // its exact slab, radius and largest face angle about the fitted plane, and the
-    // extreme vertices and farthest face normals (the lowest (cos, face) pairs), as a
-    // merge would keep them
+    // its exact slab, radius and largest face angle about the fitted plane
     double lo = 0, hi = 0, radius2 = 0, min_cos = 1;
-    ExtremePoints extremes(m.normal);
-    std::array<std::pair<double, int32_t>, 4> far;
-    size_t n_far = 0;
-    for (int32_t f = r; f >= 0; f = next[size_t(f)]) {
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3d p = V.row(F(f, k)).transpose();
-        const double h = m.normal.dot(p - m.centroid);
-        lo = std::min(lo, h);
-        hi = std::max(hi, h);
-        radius2 = std::max(radius2, (p - m.centroid).squaredNorm());
-        extremes.add(p, F(f, k));
-      }
-      const std::pair<double, int32_t> c{m.normal.dot(face_normal[size_t(f)]), f};
-      min_cos = std::min(min_cos, c.first);
-      if (n_far < far.size() || c < far[n_far - 1]) {
-        size_t t = n_far < far.size() ? n_far++ : n_far - 1;
-        for (; t > 0 && c < far[t - 1]; --t) {
-          far[t] = far[t - 1];
-        }
-        far[t] = c;
-      }
-    }
+    scan(r, m.normal, m.centroid, lo, hi, radius2, min_cos);
     if (hi - lo > options.thickness || min_cos < cos_max_angle) {
       // a patch that crept past the bounds along many faces: every face its own cluster
       for (int32_t f = r, g; f >= 0; f = g) {
@@ -655,11 +561,6 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       }
       return;
     }
-    P.n_support = int8_t(extremes.write(P.support));
-    for (size_t k = 0; k < n_far; ++k) {
-      P.normals[k] = far[k].second;
-    }
-    P.n_normals = int8_t(n_far);
     P.area = area;
     P.m1 = m1;
     P.m2 = m2;
@@ -849,36 +750,6 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         continue;
       }
 
-      // lower bounds from the clusters' own extreme vertices and normals: refuse in O(1)
-      std::array<Eigen::Vector3d, 16> pts;
-      std::array<int32_t, 16> pts_id;
-      std::array<Eigen::Vector3d, 8> nrm;
-      std::array<int32_t, 8> nrm_id;
-      int n_pts = 0, n_nrm = 0;
-      for (const Cluster* X : {&A, &B}) {
-        for (int i = 0; i < X->n_support; ++i) {
-          pts_id[size_t(n_pts)] = X->support[size_t(i)];
-          pts[size_t(n_pts++)] = V.row(X->support[size_t(i)]).transpose();
-        }
-        for (int i = 0; i < X->n_normals; ++i) {
-          nrm_id[size_t(n_nrm)] = X->normals[size_t(i)];
-          nrm[size_t(n_nrm++)] = face_normal[size_t(X->normals[size_t(i)])];
-        }
-      }
-      double lb_lo = 0, lb_hi = 0, lb_cos = 1;
-      for (int i = 0; i < n_pts; ++i) {
-        const double h = m.normal.dot(pts[size_t(i)] - m.centroid);
-        lb_lo = i ? std::min(lb_lo, h) : h;
-        lb_hi = i ? std::max(lb_hi, h) : h;
-      }
-      for (int i = 0; i < n_nrm; ++i) {
-        lb_cos = std::min(lb_cos, m.normal.dot(nrm[size_t(i)]));
-      }
-      if (lb_hi - lb_lo > options.thickness || lb_cos < cos_max_angle) {
-        refuse();
-        continue;
-      }
-
       // bounds of the merged slab and normal cone from the two clusters' bounds
       double lo = 0, hi = 0, radius = 0;
       bool first = true;
@@ -906,8 +777,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       if (hi - lo > options.thickness || angle_bound.c < cos_max_angle) {
         ++st.exact_checks;
         double e_lo = 0, e_hi = 0, e_radius2 = 0, e_cos = 1;
-        scan(A, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos);
-        scan(B, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos);
+        scan(A.head, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos);
+        scan(B.head, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos);
         if (e_hi - e_lo > options.thickness || e_cos < cos_max_angle) {
           refuse();
           continue;
@@ -919,18 +790,6 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       }
 
       // merge the cluster of the higher lowest face into the other
-      ExtremePoints extremes(m.normal);
-      for (int i = 0; i < n_pts; ++i) {
-        extremes.add(pts[size_t(i)], pts_id[size_t(i)]);
-      }
-      A.n_support = int8_t(extremes.write(A.support));
-      std::array<int, 4> keep_nrm;
-      int n_keep_nrm = 0;
-      select_normals(nrm.data(), n_nrm, m.normal, keep_nrm, n_keep_nrm);
-      for (int i = 0; i < n_keep_nrm; ++i) {
-        A.normals[size_t(i)] = nrm_id[size_t(keep_nrm[size_t(i)])];
-      }
-      A.n_normals = int8_t(n_keep_nrm);
       A.area += B.area;
       A.m1 += B.m1;
       A.m2 += B.m2;
