@@ -116,6 +116,17 @@ double smallest_eigenvalue_from_below(const Moments& M, double x0, int steps) {
   return std::max(0.0, x);
 }
 
+// smallest_eigenvalue_from_below(M, 0, steps), its first step in closed form: from 0 the cubic
+// is d and its slope -q, so the step goes to d / q (the same value, bit for bit, without the
+// polynomial's latency)
+double smallest_eigenvalue_from_zero(const Moments& M, int steps) {
+  if (!(M.d > 0 && M.q > 0)) {
+    return 0.0;  // (at or past the root at 0, or not a number)
+  }
+  const double x1 = M.d / M.q;
+  return x1 > 0 ? smallest_eigenvalue_from_below(M, x1, steps - 1) : 0.0;
+}
+
 // the merge cost of moments for a smallest eigenvalue lambda of their covariance:
 // area-weighted squared distance to the plane over thickness², plus the normal spread
 double cost_of(const Moments& M, double lambda, double inv_t2) {
@@ -433,7 +444,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // a lower bound of the merged covariance's smallest eigenvalue from 3 Newton steps: the cost
   // it gives is a lower bound of the merge's cost (queue keys need no more), and a plane fit
   // goes on from it
-  auto key_eigenvalue = [](const Moments& M) { return smallest_eigenvalue_from_below(M, 0.0, 3); };
+  auto key_eigenvalue = [](const Moments& M) { return smallest_eigenvalue_from_zero(M, 3); };
 
   // scan the member list from face `head`: the exact slab interval and squared radius about
   // (n, c), and the largest face angle
@@ -678,8 +689,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     auto top_cost = [&] { return std::bit_cast<double>(queue.top().hi); };
 
     // refused and re-keyed pairs, with both clusters' versions then: the same pair is met
-    // again through each dual edge of a shared border, and needs neither a fit while refused
-    // nor another entry while one with a higher key waits for it, until one side has grown
+    // again through each dual edge of a shared border, and needs no fit while refused, until
+    // one side has grown, nor another entry while one with a higher key waits for it
     PairStates known(pairs.size());
 
     // merge cheapest first, re-keying stale entries
@@ -707,14 +718,16 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       const int32_t order_a = order_id(a), order_b = order_id(b);
       const int32_t lo_id = order_a < order_b ? a : b;
       const int32_t hi_id = order_a < order_b ? b : a;
+      // an entry below the key the pair went back in at is redundant even when a side has
+      // grown since: that entry still waits (keys come out in order), and its key still bounds
+      // the cost from below (costs only grow); a refusal holds only while neither side grows
       const PairState* seen = known.find(pair_key(lo_id, hi_id));
-      if (seen && seen->versions == versions(lo_id, hi_id) && e.cost < seen->key) {
+      constexpr double kRefused = std::numeric_limits<double>::infinity();
+      if (seen && e.cost < seen->key &&
+          (seen->key != kRefused || seen->versions == versions(lo_id, hi_id))) {
         continue;
       }
-      auto refuse = [&] {
-        known.set(pair_key(lo_id, hi_id),
-                  {versions(lo_id, hi_id), std::numeric_limits<double>::infinity()});
-      };
+      auto refuse = [&] { known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), kRefused}); };
       auto requeue = [&](double key) {
         queue.push(key_of({key, std::min(order_a, order_b), std::max(order_a, order_b)}));
         known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), key});
