@@ -39,15 +39,15 @@ struct Sym3 {
 };
 
 // what a cluster carries: exact moments, and conservative bounds for the planarity tests
-// (no default values: every field is set from its first face, in parallel). The moments (all a
-// queue key reads) in the first two cache lines
+// (no default values: every field is set from its first face, in parallel). Three cache lines,
+// the moments (all a queue key reads) in the first two; the centroid is not kept but worked out
+// from the moments (centroid_of), as the plane fit does
 struct alignas(64) Cluster {
   double area;
   Eigen::Vector3d m1;  // ∫ p dA
   Sym3 m2;             // ∫ p pᵀ dA
   Eigen::Vector3d ns;  // Σ A_f n_f
   Eigen::Vector3d normal;
-  Eigen::Vector3d centroid;
   double lo, hi;  // normal·(p - centroid) over the vertices lies in [lo, hi]
   double radius;  // |p - centroid| <= radius over the vertices
   // face normals lie within angle h of the normal, kept as cos h and sin h (no trigonometry)
@@ -55,7 +55,12 @@ struct alignas(64) Cluster {
   int32_t head, tail;  // member faces, linked through `next`
   bool has_normals;    // false: no face with a normal yet
 };
-static_assert(sizeof(Cluster) == 256);
+static_assert(sizeof(Cluster) == 192);
+
+// a cluster's centroid, ∫ p dA / area (zero without area), as moments_of finds it
+Eigen::Vector3d centroid_of(const Cluster& X) {
+  return X.area > 0 ? Eigen::Vector3d(X.m1 * (1.0 / X.area)) : Eigen::Vector3d::Zero();
+}
 
 // summed area moments about their centroid: what a merge's queue key and its plane fit need
 struct Moments {
@@ -203,10 +208,10 @@ Angle add(Angle a, Angle b) {
 Angle larger(Angle a, Angle b) { return a.c <= b.c ? a : b; }
 
 // a cluster's fitted plane and its bounds about it: the slab interval [lo, hi] along the
-// normal, the radius about the centroid, the half-angle of its face normals' cone
+// normal, the radius about the centroid (m's, which is centroid_of(X)), the half-angle of its
+// face normals' cone
 void set_plane(Cluster& X, const Fit& m, double lo, double hi, double radius, Angle half) {
   X.normal = m.normal;
-  X.centroid = m.centroid;
   X.lo = lo;
   X.hi = hi;
   X.radius = radius;
@@ -425,13 +430,13 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     face_moments(f, c.area, c.m1, c.m2, c.ns);
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
     const bool has_normal = c.area > 0;
-    c.centroid = (a + b + d) / 3.0;
+    const Eigen::Vector3d centroid = centroid_of(c);
     c.normal = has_normal ? face_normal[size_t(f)] : Eigen::Vector3d::UnitZ();
     c.cos_h = 1;
     c.sin_h = 0;
     c.has_normals = has_normal;
-    c.radius = std::sqrt(std::max({(a - c.centroid).squaredNorm(), (b - c.centroid).squaredNorm(),
-                                   (d - c.centroid).squaredNorm()}));
+    c.radius = std::sqrt(std::max({(a - centroid).squaredNorm(), (b - centroid).squaredNorm(),
+                                   (d - centroid).squaredNorm()}));
     // a face without a plane of its own bounds its slab by the radius
     c.lo = has_normal ? 0.0 : -c.radius;
     c.hi = has_normal ? 0.0 : c.radius;
@@ -768,12 +773,13 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       bool first = true;
       for (const Cluster* X : {&A, &B}) {
         const double tilt = (m.normal - X->normal).norm();
-        const double shift = m.normal.dot(X->centroid - m.centroid);
+        const Eigen::Vector3d offset = centroid_of(*X) - m.centroid;
+        const double shift = m.normal.dot(offset);
         const double x_lo = shift + X->lo - tilt * X->radius;
         const double x_hi = shift + X->hi + tilt * X->radius;
         lo = first ? x_lo : std::min(lo, x_lo);
         hi = first ? x_hi : std::max(hi, x_hi);
-        radius = std::max(radius, (X->centroid - m.centroid).norm() + X->radius);
+        radius = std::max(radius, offset.norm() + X->radius);
         first = false;
       }
       // the face normals' cone about the merged normal: each cluster's cone seen from it
