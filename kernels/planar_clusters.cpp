@@ -451,8 +451,13 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // goes on from it
   auto key_eigenvalue = [](const Moments& M) { return smallest_eigenvalue_from_zero(M, 3); };
 
+  // whether a slab [lo, hi] or a largest face angle (its cosine) breaks the bounds
+  const auto breaks_bounds = [&](double lo, double hi, double min_cos) {
+    return hi - lo > options.thickness || min_cos < cos_max_angle;
+  };
   // scan the member list from face `head`: the exact slab interval and squared radius about
-  // (n, c), and the largest face angle
+  // (n, c), and the largest face angle, widening lo, hi, radius2 and min_cos; stops early (and
+  // returns false) at the first face where they break the bounds, as they then stay broken
   auto scan = [&](int32_t head, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double& lo,
                   double& hi, double& radius2, double& min_cos) {
     for (int32_t f = head; f >= 0; f = next[size_t(f)]) {
@@ -467,7 +472,11 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       if (n_f.x() != 0 || n_f.y() != 0 || n_f.z() != 0) {  // (zero: a face of zero area)
         min_cos = std::min(min_cos, n.dot(n_f));
       }
+      if (breaks_bounds(lo, hi, min_cos)) {
+        return false;
+      }
     }
+    return true;
   };
 
   // exactly coplanar neighbours join before any queue is built: faces across an edge whose
@@ -567,8 +576,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     const Fit m = fit(moments_of(area, m1, m2, ns), 0.0, inv_t2);
     // its exact slab, radius and largest face angle about the fitted plane
     double lo = 0, hi = 0, radius2 = 0, min_cos = 1;
-    scan(r, m.normal, m.centroid, lo, hi, radius2, min_cos);
-    if (hi - lo > options.thickness || min_cos < cos_max_angle) {
+    if (!scan(r, m.normal, m.centroid, lo, hi, radius2, min_cos)) {
       // a patch that crept past the bounds along many faces: every face its own cluster
       for (int32_t f = r, g; f >= 0; f = g) {
         g = next[size_t(f)];
@@ -793,12 +801,15 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       const Angle angle_bound = half;
 
       // undecided by the bounds: scan the members for the exact values
-      if (hi - lo > options.thickness || angle_bound.c < cos_max_angle) {
+      if (breaks_bounds(lo, hi, angle_bound.c)) {
         ++st.exact_checks;
         double e_lo = 0, e_hi = 0, e_radius2 = 0, e_cos = 1;
-        scan(A.head, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos);
-        scan(B.head, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos);
-        if (e_hi - e_lo > options.thickness || e_cos < cos_max_angle) {
+        // (the cluster of less area first: a merge is mostly refused for the faces of the
+        // smaller cluster that its larger partner's plane does not fit)
+        const Cluster& small = A.area <= B.area ? A : B;
+        const Cluster& large = A.area <= B.area ? B : A;
+        if (!scan(small.head, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos) ||
+            !scan(large.head, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos)) {
           refuse();
           continue;
         }
