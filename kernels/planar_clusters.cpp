@@ -612,47 +612,37 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
   });
 
-  // each dual-graph edge once, within its part or across a border, the parts at once. The parts
-  // are the leaves of the partition's tree, numbered so that two parts split at level L (0: the
-  // last split) differ first in bit L: a border edge goes with its level. A pair within a part
-  // is of slots, one across a border of faces
+  // each dual-graph edge once, within its part or across a border. The parts are the leaves of
+  // the partition's tree, numbered so that two parts split at level L (0: the last split) differ
+  // first in bit L: a border edge goes with its level. A pair within a part is of slots, one
+  // across a border of faces. (Faces of two parts are never of one coplanar patch: a patch lies
+  // in its lowest face's part; so only a pair within a part can be within one cluster yet)
   using Pairs = std::vector<std::pair<int32_t, int32_t>>;
   const int levels = std::countr_zero(unsigned(num_parts));
-  std::vector<Pairs> inside(static_cast<size_t>(num_parts));
   std::vector<std::vector<Pairs>> border(static_cast<size_t>(num_parts),
                                          std::vector<Pairs>(size_t(levels)));
-  parallel_for(0, num_parts, [&](int p) {
+  // the pairs within part p, into inside, and its border edges, into border[p]: reads the sets of
+  // part p's slots only, so other parts may merge meanwhile
+  const auto part_pairs = [&](int p, Pairs& inside) {
     // (a closed mesh has 1.5 edges a face)
-    inside[size_t(p)].reserve(
-        size_t(3 * (part_offsets[size_t(p) + 1] - part_offsets[size_t(p)]) / 2));
+    inside.reserve(size_t(3 * (part_offsets[size_t(p) + 1] - part_offsets[size_t(p)]) / 2));
     for (int64_t i = part_offsets[size_t(p)]; i < part_offsets[size_t(p) + 1]; ++i) {
       const int32_t f = face_of_slot[size_t(i)];
       for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
            ++q) {
         const int32_t g = adj.neighbors[size_t(q)];
-        if (g > f && (q == adj.neighbor_offsets[size_t(f)] || adj.neighbors[size_t(q - 1)] != g) &&
-            sets.root(int32_t(i)) != sets.root(slot_of_face[size_t(g)])) {
-          const int p_g = part[size_t(g)];
-          if (p_g == p) {
-            inside[size_t(p)].emplace_back(int32_t(i), slot_of_face[size_t(g)]);
-          } else {
-            border[size_t(p)][size_t(std::bit_width(unsigned(p ^ p_g)) - 1)].emplace_back(f, g);
-          }
+        if (g < f || (q > adj.neighbor_offsets[size_t(f)] && adj.neighbors[size_t(q - 1)] == g)) {
+          continue;  // (each edge once, from its lower face)
+        }
+        const int p_g = part[size_t(g)];
+        if (p_g != p) {
+          border[size_t(p)][size_t(std::bit_width(unsigned(p ^ p_g)) - 1)].emplace_back(f, g);
+        } else if (sets.root(int32_t(i)) != sets.root(slot_of_face[size_t(g)])) {
+          inside.emplace_back(int32_t(i), slot_of_face[size_t(g)]);
         }
       }
     }
-  });
-  // the border edges of each subtree at each level (subtree k of level L: parts k 2^(L+1) on,
-  // 2^(L+1) of them), in part order
-  std::vector<std::vector<Pairs>> across(static_cast<size_t>(levels));
-  for (int L = 0; L < levels; ++L) {
-    across[size_t(L)].resize(size_t(num_parts >> (L + 1)));
-    for (int p = 0; p < num_parts; ++p) {
-      const Pairs& pairs = border[size_t(p)][size_t(L)];
-      Pairs& to = across[size_t(L)][size_t(p >> (L + 1))];
-      to.insert(to.end(), pairs.begin(), pairs.end());
-    }
-  }
+  };
 
   // cluster versions (merges made into each), for the memo of refused pairs
   std::vector<uint32_t> version(size_t(nf), 0);
@@ -839,7 +829,23 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // last split up: at each level the subtrees at once (their clusters lie within them)
   std::vector<Stats> stats(size_t(2 * num_parts - 1));
   out.merges = out.coplanar_merges = patch_merges.load();
-  parallel_for(0, num_parts, [&](int p) { run(inside[size_t(p)], false, stats[size_t(p)]); });
+  // (each part's pairs found by the thread that merges them, right before)
+  parallel_for(0, num_parts, [&](int p) {
+    Pairs inside;
+    part_pairs(p, inside);
+    run(inside, false, stats[size_t(p)]);
+  });
+  // the border edges of each subtree at each level (subtree k of level L: parts k 2^(L+1) on,
+  // 2^(L+1) of them), in part order
+  std::vector<std::vector<Pairs>> across(static_cast<size_t>(levels));
+  for (int L = 0; L < levels; ++L) {
+    across[size_t(L)].resize(size_t(num_parts >> (L + 1)));
+    for (int p = 0; p < num_parts; ++p) {
+      const Pairs& pairs = border[size_t(p)][size_t(L)];
+      Pairs& to = across[size_t(L)][size_t(p >> (L + 1))];
+      to.insert(to.end(), pairs.begin(), pairs.end());
+    }
+  }
   for (int L = 0, done = num_parts; L < levels; done += num_parts >> (L + 1), ++L) {
     parallel_for(0, num_parts >> (L + 1),
                  [&](int k) { run(across[size_t(L)][size_t(k)], true, stats[size_t(done + k)]); });
