@@ -16,9 +16,9 @@ namespace plinth {
 namespace {
 
 struct CsFree {
-  void operator()(cs_dl* A) const { cs_dl_spfree(A); }
+  void operator()(cs_di* A) const { cs_di_spfree(A); }
 };
-using CsPtr = std::unique_ptr<cs_dl, CsFree>;
+using CsPtr = std::unique_ptr<cs_di, CsFree>;
 
 // the edges of a range of vertices, numbered from 0 within the range
 struct EdgeRun {
@@ -38,7 +38,7 @@ struct EdgeRun {
 // or 3 where f repeats a vertex. A face's two other vertices are both written and kept where
 // above a, without a branch: with scanned vertex ids the tests go either way at random. (A face
 // id has 30 bits of the key.)
-void walk_vertices(const cs_dl& VF, const MatX3i& F, int64_t v0, int64_t v1, bool only_run,
+void walk_vertices(const cs_di& VF, const MatX3i& F, int64_t v0, int64_t v1, bool only_run,
                    EdgeRun& run, std::vector<int32_t>& face_edges) {
   const int64_t nnz = VF.p[VF.n];
   // room for the run's edges: each face entry gives at most two sides, each side one edge face
@@ -148,29 +148,34 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   if (nf >= (int64_t(1) << 29)) {
     throw std::invalid_argument("face_adjacency: 2^29 faces or more");
   }
+  // (CXSparse's int version: vertex ids are its row numbers)
+  if (num_vertices >= (int64_t(1) << 31)) {
+    throw std::invalid_argument("face_adjacency: 2^31 vertices or more");
+  }
   FaceAdjacency adj;
   adj.face_edges.assign(static_cast<size_t>(3 * nf), -1);
 
-  // Fᵀ in compressed columns: column f holds the three vertices of face f
-  CsPtr Ft(cs_dl_spalloc(num_vertices, nf, 3 * nf, 0, 0));
-  if (!Ft) {
-    throw std::bad_alloc();
-  }
+  // Fᵀ in compressed columns: column f holds the three vertices of face f, so the index buffer
+  // (row-major, 32-bit) is its row indices as it is, and only the column starts are made
+  std::vector<int> column_starts(static_cast<size_t>(nf + 1));
   for (int64_t f = 0; f <= nf; ++f) {
-    Ft->p[f] = 3 * f;
+    column_starts[size_t(f)] = int(3 * f);
   }
-  for (int64_t f = 0; f < nf; ++f) {
-    for (int k = 0; k < 3; ++k) {
-      Ft->i[3 * f + k] = F(f, k);
-    }
-  }
+  cs_di Ft;
+  Ft.nzmax = int(3 * nf);
+  Ft.m = int(num_vertices);
+  Ft.n = int(nf);
+  Ft.p = column_starts.data();
+  Ft.i = const_cast<int*>(F.data());  // (read only: the transpose does not write its input)
+  Ft.x = nullptr;
+  Ft.nz = -1;
 
   // vertex -> faces: the incidence matrix itself, columns = vertices, rows ascending
-  CsPtr VF(cs_dl_transpose(Ft.get(), 0));
+  CsPtr VF(cs_di_transpose(&Ft, 0));
   if (!VF) {
     throw std::bad_alloc();
   }
-  Ft.reset();
+  column_starts = {};
 
   // The edges, walked in vertex runs (at once where the pool has threads; one run on one
   // thread), each run numbering its own edges; the runs' edges are then laid end to end, and

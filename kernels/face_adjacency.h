@@ -32,16 +32,17 @@ struct FaceAdjacency {
 
 /// Build the edges and the dual graph of a triangle mesh.
 ///
-/// Uses the face-vertex incidence matrix through CXSparse: Fᵀ (vertices x faces) is the index
-/// buffer itself, and its transpose lists the faces of each vertex; each vertex then pairs with
+/// Uses the face-vertex incidence matrix through CXSparse (its 32-bit `cs_di` form): Fᵀ
+/// (vertices x faces) is the index buffer itself, read in place, and its transpose lists the
+/// faces of each vertex; each vertex then pairs with
 /// its higher-numbered neighbours to enumerate each edge once. This costs O(F log d) for vertex
 /// degree d, and avoids the sparse product F·Fᵀ. The vertices are walked in runs, and the dual
 /// graph built face by face, on the parallel pool; the arrays are the same for any number of
 /// threads.
 ///
-/// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^29 faces (else
-/// std::invalid_argument: face sides and edges are numbered in 32-bit integers). Faces that
-/// repeat a vertex get -1 for the degenerate edge and still join the dual graph through their
+/// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^29 faces and 2^31 vertices (else
+/// std::invalid_argument: face sides, edges and vertices are numbered in 32-bit integers). Faces
+/// that repeat a vertex get -1 for the degenerate edge and still join the dual graph through their
 /// other edges.
 FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices);
 

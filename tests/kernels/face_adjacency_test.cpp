@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <stdexcept>
 
 #include "tests/kernels/test_meshes.h"
 
@@ -159,6 +160,14 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeSoupForAnyThreadCount) {
   EXPECT_EQ(one.neighbor_offsets, two.neighbor_offsets);
   EXPECT_EQ(one.neighbors, two.neighbors);
   EXPECT_EQ(one.neighbor_edges, two.neighbor_edges);
+}
+
+TEST(FaceAdjacency, VertexIdsPastThirtyOneBitsAreRefused) {
+  // (CXSparse's int form numbers the incidence's rows, the vertices, in 32 bits)
+  MatX3d V;
+  MatX3i F;
+  test::unit_cube(V, F);
+  EXPECT_THROW(face_adjacency(F, int64_t(1) << 31), std::invalid_argument);
 }
 
 }  // namespace
