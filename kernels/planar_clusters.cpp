@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -599,18 +600,21 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
     patch_merges += patch_size[size_t(r)] - 1;
   };
-  // every face as a cluster of its own or as its patch's root, in one pass over the slots (a
-  // patch's other faces: their root's)
-  parallel_for_ranges(int32_t(0), nf, int32_t(1024), [&](const IndexRange<int32_t>& range) {
-    for (int32_t n = range.begin(); n < range.end(); ++n) {
-      const int32_t f = face_of_slot[size_t(n)];
-      if (patch_size[size_t(f)] == 1) {
-        init_face(f, n);
-      } else if (patch_size[size_t(f)] > 1) {
-        init_patch(f, n);
-      }
-    }
-  });
+  // every face of part p as a cluster of its own or as its patch's root, in one pass over its
+  // slots (a patch's other faces: their root's, in the same part)
+  const auto part_records = [&](int p) {
+    parallel_for_ranges(int32_t(part_offsets[size_t(p)]), int32_t(part_offsets[size_t(p) + 1]),
+                        int32_t(1024), [&](const IndexRange<int32_t>& range) {
+                          for (int32_t n = range.begin(); n < range.end(); ++n) {
+                            const int32_t f = face_of_slot[size_t(n)];
+                            if (patch_size[size_t(f)] == 1) {
+                              init_face(f, n);
+                            } else if (patch_size[size_t(f)] > 1) {
+                              init_patch(f, n);
+                            }
+                          }
+                        });
+  };
 
   // each dual-graph edge once, within its part or across a border. The parts are the leaves of
   // the partition's tree, numbered so that two parts split at level L (0: the last split) differ
@@ -825,31 +829,81 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     out_stats = st;
   };
 
-  // each part on its own (in parallel), then the merges across borders, level by level from the
-  // last split up: at each level the subtrees at once (their clusters lie within them)
+  // each part on its own (in parallel), then the merges across the border of each subtree of
+  // parts once both its halves are done (their clusters lie within it): subtree k of level L
+  // holds parts k 2^(L+1) on, 2^(L+1) of them, and its run's Stats are
+  // stats[level_start[L] + k]. A subtree ready while parts are still to start waits for a
+  // thread with none left (so the parts go first, as level by level), then runs at once
+  // instead of after the slowest part: the threads' idle time at the end goes to the borders
   std::vector<Stats> stats(size_t(2 * num_parts - 1));
-  out.merges = out.coplanar_merges = patch_merges.load();
-  // (each part's pairs found by the thread that merges them, right before)
-  parallel_for(0, num_parts, [&](int p) {
+  std::vector<int> level_start(size_t(levels) + 1, num_parts);
+  for (int L = 0; L < levels; ++L) {
+    level_start[size_t(L) + 1] = level_start[size_t(L)] + (num_parts >> (L + 1));
+  }
+  // halves of each subtree not done yet (by its Stats index)
+  std::vector<std::atomic<int>> halves_left(size_t(2 * num_parts - 1));
+  for (auto& h : halves_left) {
+    h.store(2, std::memory_order_relaxed);
+  }
+  // whether the half of subtree k of level L just done was its last (acquire-release: the
+  // thread that then runs the border sees the other half's merges)
+  const auto last_half = [&](int L, int k) {
+    return halves_left[size_t(level_start[size_t(L)] + k)].fetch_sub(
+               1, std::memory_order_acq_rel) == 1;
+  };
+  std::atomic<int> next_part{0};  // the parts handed out
+  std::mutex ready_mutex;
+  std::vector<std::pair<int, int>> ready;  // (L, k): subtrees waiting for their border run
+  // leave subtree (L, k) to a thread with no part left to start, if parts are still to start
+  const auto defer = [&](int L, int k) {
+    const std::lock_guard<std::mutex> lock(ready_mutex);
+    if (next_part.load() < num_parts) {
+      ready.emplace_back(L, k);
+      return true;
+    }
+    return false;
+  };
+  // the merges across the border of subtree (L, k): its parts' border edges of that level;
+  // then those of each subtree above that this completes (unless left for later)
+  const auto run_border = [&](int L, int k) {
+    for (;;) {
+      Pairs pairs;
+      for (int p = k << (L + 1); p < (k + 1) << (L + 1); ++p) {
+        const Pairs& from = border[size_t(p)][size_t(L)];
+        pairs.insert(pairs.end(), from.begin(), from.end());
+      }
+      run(pairs, true, stats[size_t(level_start[size_t(L)] + k)]);
+      if (++L == levels || !last_half(L, k >>= 1) || defer(L, k)) {
+        return;
+      }
+    }
+  };
+  // (each part's records and pairs made by the thread that merges it, right before; a part's
+  // records in chunks that a thread with nothing else to do may take)
+  parallel_for(0, num_parts, [&](int) {
+    const int p = next_part.fetch_add(1);
+    part_records(p);
     Pairs inside;
     part_pairs(p, inside);
     run(inside, false, stats[size_t(p)]);
-  });
-  // the border edges of each subtree at each level (subtree k of level L: parts k 2^(L+1) on,
-  // 2^(L+1) of them), in part order
-  std::vector<std::vector<Pairs>> across(static_cast<size_t>(levels));
-  for (int L = 0; L < levels; ++L) {
-    across[size_t(L)].resize(size_t(num_parts >> (L + 1)));
-    for (int p = 0; p < num_parts; ++p) {
-      const Pairs& pairs = border[size_t(p)][size_t(L)];
-      Pairs& to = across[size_t(L)][size_t(p >> (L + 1))];
-      to.insert(to.end(), pairs.begin(), pairs.end());
+    if (levels > 0 && last_half(0, p >> 1) && !defer(0, p >> 1)) {
+      run_border(0, p >> 1);
     }
-  }
-  for (int L = 0, done = num_parts; L < levels; done += num_parts >> (L + 1), ++L) {
-    parallel_for(0, num_parts >> (L + 1),
-                 [&](int k) { run(across[size_t(L)][size_t(k)], true, stats[size_t(done + k)]); });
-  }
+    // no part left to start: the subtrees left waiting
+    while (next_part.load() >= num_parts) {
+      std::pair<int, int> subtree;
+      {
+        const std::lock_guard<std::mutex> lock(ready_mutex);
+        if (ready.empty()) {
+          break;
+        }
+        subtree = ready.back();
+        ready.pop_back();
+      }
+      run_border(subtree.first, subtree.second);
+    }
+  });
+  out.merges = out.coplanar_merges = patch_merges.load();
   for (const Stats& s : stats) {
     out.merges += s.merges;
     out.exact_checks += s.exact_checks;
