@@ -60,9 +60,10 @@ int planar_cluster_parts(int64_t num_faces);
 ///
 /// Parallel: the faces are split into planar_cluster_parts(#F) spatially compact parts
 /// (spatial_partition of their centroids; a patch goes with its lowest face); each part is
-/// clustered on its own, the parts at once
-/// on the TBB pool, then the merges across part borders run. The result depends only on the
-/// input, never on the thread count or the scheduling.
+/// clustered on its own (its records, pairs and queue by one task), the parts at once on the TBB
+/// pool, and the merges across the border of each subtree of the partition run once both its
+/// halves are done. The result depends only on the input, never on the thread count or the
+/// scheduling.
 ///
 /// V: #V by 3 positions; F: #F by 3 indices; adj: face_adjacency(F). Faces of zero area have no
 /// normal and no weight, but their vertices still count toward the slab.
