@@ -863,19 +863,20 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
     return false;
   };
-  // the merges across the border of subtree (L, k): its parts' border edges of that level;
-  // then those of each subtree above that this completes (unless left for later)
+  // the merges across the border of subtree (L, k): its parts' border edges of that level
   const auto run_border = [&](int L, int k) {
-    for (;;) {
-      Pairs pairs;
-      for (int p = k << (L + 1); p < (k + 1) << (L + 1); ++p) {
-        const Pairs& from = border[size_t(p)][size_t(L)];
-        pairs.insert(pairs.end(), from.begin(), from.end());
-      }
-      run(pairs, true, stats[size_t(level_start[size_t(L)] + k)]);
-      if (++L == levels || !last_half(L, k >>= 1) || defer(L, k)) {
-        return;
-      }
+    Pairs pairs;
+    for (int p = k << (L + 1); p < (k + 1) << (L + 1); ++p) {
+      const Pairs& from = border[size_t(p)][size_t(L)];
+      pairs.insert(pairs.end(), from.begin(), from.end());
+    }
+    run(pairs, true, stats[size_t(level_start[size_t(L)] + k)]);
+  };
+  // node k of level L is done (level -1: part k): the border of each subtree above it whose
+  // other half is done too, unless left for later
+  const auto climb = [&](int L, int k) {
+    while (++L < levels && last_half(L, k >>= 1) && !defer(L, k)) {
+      run_border(L, k);
     }
   };
   // (each part's records and pairs made by the thread that merges it, right before; a part's
@@ -886,9 +887,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     Pairs inside;
     part_pairs(p, inside);
     run(inside, false, stats[size_t(p)]);
-    if (levels > 0 && last_half(0, p >> 1) && !defer(0, p >> 1)) {
-      run_border(0, p >> 1);
-    }
+    climb(-1, p);
     // no part left to start: the subtrees left waiting
     while (next_part.load() >= num_parts) {
       std::pair<int, int> subtree;
@@ -901,6 +900,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         ready.pop_back();
       }
       run_border(subtree.first, subtree.second);
+      climb(subtree.first, subtree.second);
     }
   });
   out.merges = out.coplanar_merges = patch_merges.load();
