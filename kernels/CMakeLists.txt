@@ -33,5 +33,8 @@ add_library(plinth_kernels STATIC
 )
 target_include_directories(plinth_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(plinth_kernels SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+# (no kernel reads errno: without it sqrt and the like compile to single instructions, with no
+# error branch; the same values)
+target_compile_options(plinth_kernels PRIVATE -fno-math-errno)
 target_link_libraries(plinth_kernels PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::CXSparse embree fcl PkgConfig::BULLET HACD::HACD ${orocos_kdl_LIBRARIES} TBB::tbb
                       plinth_warnings)
