@@ -327,18 +327,32 @@ PlanarFaces planar_faces(const MatX3d& V_in, const MatX3i& F) {
   const int32_t nf = static_cast<int32_t>(F.rows());
   PlanarFaces out;
 
-  // work about the bounding-box centre, so the moments keep their precision
-  out.V = V_in;
-  MatX3d& V = out.V;
-  if (V.rows() > 0) {
-    const Eigen::RowVector3d o = 0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff());
-    V.rowwise() -= o;
+  // work about the bounding-box centre, so the moments keep their precision: the box in one
+  // pass, then the positions moved in parallel
+  const Eigen::Index nv = V_in.rows();
+  Eigen::RowVector3d box_min = Eigen::RowVector3d::Zero(), box_max = Eigen::RowVector3d::Zero();
+  if (nv > 0) {
+    box_min = box_max = V_in.row(0);
+    for (Eigen::Index i = 1; i < nv; ++i) {
+      box_min = box_min.cwiseMin(V_in.row(i));
+      box_max = box_max.cwiseMax(V_in.row(i));
+    }
   }
+  const Eigen::RowVector3d o = 0.5 * (box_min + box_max);
+  out.V.resize(nv, 3);
+  MatX3d& V = out.V;
+  parallel_for_ranges(Eigen::Index(0), nv, Eigen::Index(8192),
+                      [&](const IndexRange<Eigen::Index>& range) {
+                        for (Eigen::Index i = range.begin(); i < range.end(); ++i) {
+                          V.row(i) = V_in.row(i) - o;
+                        }
+                      });
 
-  // the unit normal and the area of each face (zero normal for a face of zero area), in
-  // parallel
+  // the unit normal, the area and the centroid of each face (zero normal for a face of zero
+  // area), in parallel
   out.normal.resize(static_cast<size_t>(nf));
   out.area.resize(static_cast<size_t>(nf));
+  MatX3d centroids(nf, 3);
   parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
@@ -347,17 +361,12 @@ PlanarFaces planar_faces(const MatX3d& V_in, const MatX3i& F) {
       out.area[size_t(f)] = 0.5 * length;
       out.normal[size_t(f)] =
           0.5 * length > 0 ? Eigen::Vector3d(cross / length) : Eigen::Vector3d::Zero();
+      centroids.row(f) = (a + b + d).transpose() / 3.0;
     }
   });
 
   // parts of the dual graph, by a spatial split of the face centroids: their number depends on
   // the mesh's size only, never on the threads, so the result is the same for any thread count
-  MatX3d centroids(nf, 3);
-  parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
-    for (int32_t f = range.begin(); f < range.end(); ++f) {
-      centroids.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
-    }
-  });
   out.part = spatial_partition(centroids, planar_cluster_parts(nf));
   return out;
 }
