@@ -31,96 +31,73 @@ struct EdgeRun {
 };
 
 // The edges (a, b), b > a, of the vertices a in [v0, v1), in (a, b) order, into run, and the
-// edge of each face side met: into face_edges where the run is the only one (its numbers are
-// then the global ones), else into run.sides. Each vertex a pairs with its neighbours b > a:
-// (b, face, side of the face) entries packed as b << 32 | f << 2 | k, grouped into edges; a
-// vertex has few, so they are sorted by insertion. k is the side (F(f, k), F(f, k + 1)) of f,
-// or 3 where f repeats a vertex. A face's two other vertices are both written and kept where
-// above a, without a branch: with scanned vertex ids the tests go either way at random. (A face
-// id has 30 bits of the key.)
-void walk_vertices(const cs_di& VF, const MatX3i& F, int64_t v0, int64_t v1, bool only_run,
+// edge of each face side: into face_edges where the run is the only one (its numbers are then
+// the global ones), else into run.sides. SV lists the sides 3 f + k that each vertex owns (the
+// sides (F(f, k), F(f, k + 1)) whose lower vertex it is), ascending: each as its other vertex b
+// and its place, b << 32 | 3 f + k, sorted by insertion (a vertex has few), then grouped into
+// edges; the faces of an edge come out ascending, a face that repeats a vertex (two sides on
+// one edge) once.
+void walk_vertices(const cs_di& SV, const MatX3i& F, int64_t v0, int64_t v1, bool only_run,
                    EdgeRun& run, std::vector<int32_t>& face_edges) {
-  const int64_t nnz = VF.p[VF.n];
-  // room for the run's edges: each face entry gives at most two sides, each side one edge face
-  const size_t entries = size_t(VF.p[v1] - VF.p[v0]);
+  const int64_t nnz = SV.p[SV.n];
+  // room for the run's edges: each side is of one edge and one edge face at most
+  const size_t entries = size_t(SV.p[v1] - SV.p[v0]);
   run.edge_vertices.reserve(entries / 2 + 64);
   run.edge_faces.reserve(entries + 64);
   run.edge_face_offsets.reserve(entries / 2 + 64);
   if (!only_run) {
     run.sides.reserve(entries + 64);
   }
-  // side k of face f is edge e
-  const auto set_side = [&](int32_t f, int k, int32_t e) {
+  // side s is edge e
+  const auto set_side = [&](int32_t s, int32_t e) {
     if (only_run) {
-      face_edges[size_t(3 * f + k)] = e;
+      face_edges[size_t(s)] = e;
     } else {
-      run.sides.push_back({3 * f + k, e});
+      run.sides.push_back({s, e});
     }
   };
   std::vector<uint64_t> sides;
   for (int64_t a = v0; a < v1; ++a) {
-    const int64_t q0 = VF.p[a], q1 = VF.p[a + 1];
-    // (room for two sides a face entry, grown only: a shrink and regrow would refill it)
-    if (sides.size() < size_t(2 * (q1 - q0) + 1)) {
-      sides.resize(size_t(2 * (q1 - q0) + 1));
+    const int64_t q0 = SV.p[a], q1 = SV.p[a + 1];
+    // (room for its sides, grown only: a shrink and regrow would refill it)
+    if (sides.size() < size_t(q1 - q0)) {
+      sides.resize(size_t(q1 - q0));
     }
-    // the sides (a, b), b > a, of a's faces
+    // a's sides, each by its other vertex (the higher one of its face side)
     size_t n = 0;
     for (int64_t q = q0; q < q1; ++q) {
-      const int32_t f = static_cast<int32_t>(VF.i[q]);
+      const int32_t s = SV.i[q];
       // the faces a few entries on, fetched ahead: the walk meets them out of order
       if (q + 16 < nnz) {
-        __builtin_prefetch(&F(VF.i[q + 16], 0));
+        __builtin_prefetch(&F(SV.i[q + 16] / 3, 0));
       }
-      // a face listing a twice appears twice in the column: take it once
-      if (q > q0 && VF.i[q - 1] == f) {
-        continue;
-      }
-      const int32_t v[3] = {F(f, 0), F(f, 1), F(f, 2)};
-      const bool degenerate = v[0] == v[1] || v[1] == v[2] || v[0] == v[2];
-      // the first place of a; b1 follows a (side i), b2 precedes it (side i + 2)
-      const int i = int(v[0] != a) * (1 + int(v[1] != a));
-      const int i1 = i == 2 ? 0 : i + 1, i2 = i == 0 ? 2 : i - 1;
-      const int32_t b1 = v[i1], b2 = v[i2];
-      const uint64_t face = uint64_t(uint32_t(f)) << 2;
-      sides[n] = (uint64_t(uint32_t(b1)) << 32) | face | uint64_t(degenerate ? 3 : i);
-      n += size_t(b1 > a);
-      sides[n] = (uint64_t(uint32_t(b2)) << 32) | face | uint64_t(degenerate ? 3 : i2);
-      n += size_t(b2 > a && b2 != b1);
+      const int32_t f = s / 3, k = s - 3 * f;
+      const int32_t b = std::max(F(f, k), F(f, k == 2 ? 0 : k + 1));
+      sides[n++] = (uint64_t(uint32_t(b)) << 32) | uint32_t(s);
     }
-    // in (b, face, side) order
-    for (size_t s = 1; s < n; ++s) {
-      const uint64_t x = sides[s];
-      size_t t = s;
+    // in (b, side) order
+    for (size_t t0 = 1; t0 < n; ++t0) {
+      const uint64_t x = sides[t0];
+      size_t t = t0;
       for (; t > 0 && x < sides[t - 1]; --t) {
         sides[t] = sides[t - 1];
       }
       sides[t] = x;
     }
     // one edge for each b, listing its faces
-    for (size_t s = 0; s < n;) {
-      const int32_t b = int32_t(sides[s] >> 32);
+    for (size_t t = 0; t < n;) {
+      const int32_t b = int32_t(sides[t] >> 32);
       const int32_t e = static_cast<int32_t>(run.edge_vertices.size());
       run.edge_vertices.push_back({static_cast<int32_t>(a), b});
-      for (; s < n && int32_t(sides[s] >> 32) == b; ++s) {
-        if (s > 0 && sides[s - 1] == sides[s]) {
-          continue;  // a face repeating a vertex lists the edge twice
+      int32_t last_face = -1;
+      for (; t < n && int32_t(sides[t] >> 32) == b; ++t) {
+        const int32_t s = int32_t(uint32_t(sides[t]));
+        const int32_t f = s / 3;
+        if (f != last_face) {
+          run.edge_faces.push_back(f);  // (a face repeating a vertex has two sides here)
+          last_face = f;
         }
-        const int32_t f = int32_t(uint32_t(sides[s]) >> 2);
-        const int k = int(sides[s] & 3);
-        run.edge_faces.push_back(f);
-        if (k < 3) {
-          set_side(f, k, e);
-          continue;
-        }
-        // a face that repeats a vertex: every side on (a, b) is this edge
-        for (int j = 0; j < 3; ++j) {
-          const int32_t u = F(f, j);
-          const int32_t w = F(f, (j + 1) % 3);
-          if ((u == a && w == b) || (u == b && w == a)) {
-            set_side(f, j, e);
-          }
-        }
+        set_side(s, e);
       }
       run.edge_face_offsets.push_back(static_cast<int64_t>(run.edge_faces.size()));
     }
@@ -148,55 +125,66 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   if (nf >= (int64_t(1) << 29)) {
     throw std::invalid_argument("face_adjacency: 2^29 faces or more");
   }
-  // (CXSparse's int version: vertex ids are its row numbers)
-  if (num_vertices >= (int64_t(1) << 31)) {
-    throw std::invalid_argument("face_adjacency: 2^31 vertices or more");
+  // (CXSparse's int version: vertex ids are its row numbers, with one row past them)
+  if (num_vertices >= (int64_t(1) << 31) - 1) {
+    throw std::invalid_argument("face_adjacency: 2^31 - 1 vertices or more");
   }
   FaceAdjacency adj;
   adj.face_edges.assign(static_cast<size_t>(3 * nf), -1);
 
-  // Fᵀ in compressed columns: column f holds the three vertices of face f, so the index buffer
-  // (row-major, 32-bit) is its row indices as it is, and only the column starts are made
-  std::vector<int> column_starts(static_cast<size_t>(nf + 1));
-  for (int64_t f = 0; f <= nf; ++f) {
-    column_starts[size_t(f)] = int(3 * f);
-  }
-  cs_di Ft;
-  Ft.nzmax = int(3 * nf);
-  Ft.m = int(num_vertices);
-  Ft.n = int(nf);
-  Ft.p = column_starts.data();
-  Ft.i = const_cast<int*>(F.data());  // (read only: the transpose does not write its input)
-  Ft.x = nullptr;
-  Ft.nz = -1;
+  // the side-vertex incidence in compressed columns: column 3 f + k, side (F(f, k), F(f, k + 1))
+  // of face f, holds its lower vertex (a side on one vertex, of a face that repeats it, holds
+  // row num_vertices, which no walk visits)
+  const int64_t ns = 3 * nf;
+  std::vector<int> column_starts(static_cast<size_t>(ns + 1));
+  std::vector<int> owner(static_cast<size_t>(ns));
+  parallel_for_ranges(int64_t(0), nf, int64_t(16384), [&](const IndexRange<int64_t>& range) {
+    for (int64_t f = range.begin(); f < range.end(); ++f) {
+      for (int64_t k = 0; k < 3; ++k) {
+        const int32_t u = F(f, k), w = F(f, k == 2 ? 0 : k + 1);
+        column_starts[size_t(3 * f + k)] = int(3 * f + k);
+        owner[size_t(3 * f + k)] = u != w ? std::min(u, w) : int(num_vertices);
+      }
+    }
+  });
+  column_starts[size_t(ns)] = int(ns);
+  cs_di SVt;
+  SVt.nzmax = int(ns);
+  SVt.m = int(num_vertices + 1);
+  SVt.n = int(ns);
+  SVt.p = column_starts.data();
+  SVt.i = owner.data();
+  SVt.x = nullptr;
+  SVt.nz = -1;
 
-  // vertex -> faces: the incidence matrix itself, columns = vertices, rows ascending
-  CsPtr VF(cs_di_transpose(&Ft, 0));
-  if (!VF) {
+  // vertex -> the sides it owns: its transpose, columns = vertices, rows ascending
+  CsPtr SV(cs_di_transpose(&SVt, 0));
+  if (!SV) {
     throw std::bad_alloc();
   }
   column_starts = {};
+  owner = {};
 
   // The edges, walked in vertex runs (at once where the pool has threads; one run on one
   // thread), each run numbering its own edges; the runs' edges are then laid end to end, and
   // the face sides set to their global numbers (by one thread: the sides of a face lie in
   // different runs, and threads setting them at once would share the cache lines). The edges
   // come out the same for any number of runs, in (first vertex, second vertex) order
-  const int64_t nnz = VF->p[num_vertices];
+  const int64_t nnz = SV->p[num_vertices];
   const int64_t kEntriesPerRun = 8192;
   const int64_t num_runs =
       parallel_threads() > 1 ? std::clamp<int64_t>(nnz / kEntriesPerRun, 1, 64) : 1;
-  // run r: the vertices from first[r], splitting the face entries about evenly
+  // run r: the vertices from first[r], splitting the sides about evenly
   std::vector<int64_t> first(size_t(num_runs) + 1, num_vertices);
   for (int64_t r = 0; r < num_runs; ++r) {
-    first[size_t(r)] = std::lower_bound(VF->p, VF->p + num_vertices, nnz * r / num_runs) - VF->p;
+    first[size_t(r)] = std::lower_bound(SV->p, SV->p + num_vertices, nnz * r / num_runs) - SV->p;
   }
   std::vector<EdgeRun> runs(static_cast<size_t>(num_runs));
   parallel_for(int64_t(0), num_runs, [&](int64_t r) {
-    walk_vertices(*VF, F, first[size_t(r)], first[size_t(r) + 1], num_runs == 1, runs[size_t(r)],
+    walk_vertices(*SV, F, first[size_t(r)], first[size_t(r) + 1], num_runs == 1, runs[size_t(r)],
                   adj.face_edges);
   });
-  VF.reset();
+  SV.reset();
 
   // the runs end to end: where each run's edges and edge faces start
   std::vector<int64_t> edge_start(size_t(num_runs) + 1, 0), face_start(size_t(num_runs) + 1, 0);

@@ -32,15 +32,16 @@ struct FaceAdjacency {
 
 /// Build the edges and the dual graph of a triangle mesh.
 ///
-/// Uses the face-vertex incidence matrix through CXSparse (its 32-bit `cs_di` form): Fᵀ
-/// (vertices x faces) is the index buffer itself, read in place, and its transpose lists the
-/// faces of each vertex; each vertex then pairs with
-/// its higher-numbered neighbours to enumerate each edge once. This costs O(F log d) for vertex
-/// degree d, and avoids the sparse product F·Fᵀ. The vertices are walked in runs, and the dual
-/// graph built face by face, on the parallel pool; the arrays are the same for any number of
-/// threads.
+/// Uses an incidence matrix through CXSparse (its 32-bit `cs_di` form): each face side
+/// (F(f, k), F(f, k + 1)) is a column holding its lower vertex, and the transpose lists the sides
+/// each vertex owns; each vertex then sorts its sides by their other vertex to enumerate each
+/// edge once, with its faces. This costs O(F log d) for vertex degree d, and avoids the sparse
+/// product F·Fᵀ. (Walking the transpose of the face-vertex incidence Fᵀ instead, as before, met
+/// each side from both of its vertices, keeping it at one: 28% slower on the YCB mug.) The
+/// vertices are walked in runs, and the dual graph built face by face, on the parallel pool; the
+/// arrays are the same for any number of threads.
 ///
-/// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^29 faces and 2^31 vertices (else
+/// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^29 faces and 2^31 - 1 vertices (else
 /// std::invalid_argument: face sides, edges and vertices are numbered in 32-bit integers). Faces
 /// that repeat a vertex get -1 for the degenerate edge and still join the dual graph through their
 /// other edges.

@@ -163,11 +163,13 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeSoupForAnyThreadCount) {
 }
 
 TEST(FaceAdjacency, VertexIdsPastThirtyOneBitsAreRefused) {
-  // (CXSparse's int form numbers the incidence's rows, the vertices, in 32 bits)
+  // (CXSparse's int form numbers the incidence's rows, the vertices and one row past them, in
+  // 32 bits)
   MatX3d V;
   MatX3i F;
   test::unit_cube(V, F);
   EXPECT_THROW(face_adjacency(F, int64_t(1) << 31), std::invalid_argument);
+  EXPECT_THROW(face_adjacency(F, (int64_t(1) << 31) - 1), std::invalid_argument);
 }
 
 }  // namespace
