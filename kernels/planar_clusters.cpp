@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <emmintrin.h>
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -131,6 +132,45 @@ double smallest_eigenvalue_from_zero(const Moments& M, int steps) {
   }
   const double x1 = M.d / M.q;
   return x1 > 0 ? smallest_eigenvalue_from_below(M, x1, steps - 1) : 0.0;
+}
+
+// smallest_eigenvalue_from_zero(M, 3) of n covariances at once, by their invariants t, q and d,
+// two to an SSE2 register: the same steps, each lane stopping where the scalar loop would break
+// (a lane that stops keeps its value), so the same values bit for bit
+void eigenvalues_from_zero_3(const double* t, const double* q, const double* d, double* out,
+                             size_t n) {
+  size_t i = 0;
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d minus_three = _mm_set1_pd(-3.0), two = _mm_set1_pd(2.0);
+  for (; i + 2 <= n; i += 2) {
+    const __m128d t2 = _mm_loadu_pd(t + i), q2 = _mm_loadu_pd(q + i), d2 = _mm_loadu_pd(d + i);
+    // the closed-form first step, where the cubic at 0 is positive and falling
+    const __m128d x1 = _mm_div_pd(d2, q2);
+    __m128d active = _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(d2, zero), _mm_cmpgt_pd(q2, zero)),
+                                _mm_cmpgt_pd(x1, zero));
+    __m128d x = _mm_and_pd(active, x1);
+    // two Newton steps: on while the cubic is positive and falling and a step makes progress
+    for (int step = 0; step < 2; ++step) {
+      const __m128d p = _mm_add_pd(
+          _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(_mm_sub_pd(t2, x), x), q2), x), d2);
+      const __m128d dp = _mm_sub_pd(
+          _mm_mul_pd(_mm_add_pd(_mm_mul_pd(minus_three, x), _mm_mul_pd(two, t2)), x), q2);
+      const __m128d next = _mm_sub_pd(x, _mm_div_pd(p, dp));
+      active = _mm_and_pd(active, _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(p, zero),
+                                                        _mm_cmplt_pd(dp, zero)),
+                                             _mm_cmpgt_pd(next, x)));
+      x = _mm_or_pd(_mm_and_pd(active, next), _mm_andnot_pd(active, x));
+    }
+    // (at least 0, as the scalar's max)
+    _mm_storeu_pd(out + i, _mm_and_pd(_mm_cmpgt_pd(x, zero), x));
+  }
+  for (; i < n; ++i) {
+    Moments M{};
+    M.t = t[i];
+    M.q = q[i];
+    M.d = d[i];
+    out[i] = smallest_eigenvalue_from_zero(M, 3);
+  }
 }
 
 // the merge cost of moments for a smallest eigenvalue lambda of their covariance:
@@ -692,11 +732,30 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // they are now
     std::vector<RadixKey> entries;
     entries.reserve(pairs.size());
-    for (const auto& [f, g] : pairs) {
-      const int32_t a = find(slot(f)), b = find(slot(g));
-      if (a != b) {
-        const Moments M = merged(clusters[size_t(a)], clusters[size_t(b)]);
-        entries.push_back(key_of({cost_of(M, key_eigenvalue(M), inv_t2), f, g}));
+    // (in batches: the merged moments of each pair, then the batch's eigenvalue bounds at once)
+    constexpr size_t kBatch = 64;
+    std::array<double, kBatch> batch_t, batch_q, batch_d, batch_lambda, batch_area, batch_spread;
+    std::array<std::pair<int32_t, int32_t>, kBatch> batch_pair;
+    for (size_t i = 0; i < pairs.size();) {
+      size_t n = 0;
+      for (; i < pairs.size() && n < kBatch; ++i) {
+        const auto [f, g] = pairs[i];
+        const int32_t a = find(slot(f)), b = find(slot(g));
+        if (a != b) {
+          const Moments M = merged(clusters[size_t(a)], clusters[size_t(b)]);
+          batch_t[n] = M.t;
+          batch_q[n] = M.q;
+          batch_d[n] = M.d;
+          batch_area[n] = M.area;
+          batch_spread[n] = std::max(0.0, M.area - M.ns.norm());  // (as cost_of)
+          batch_pair[n++] = {f, g};
+        }
+      }
+      eigenvalues_from_zero_3(batch_t.data(), batch_q.data(), batch_d.data(), batch_lambda.data(),
+                              n);
+      for (size_t k = 0; k < n; ++k) {
+        const double cost = batch_lambda[k] * batch_area[k] * inv_t2 + batch_spread[k];
+        entries.push_back(key_of({cost, batch_pair[k].first, batch_pair[k].second}));
       }
     }
     // (monotone: a pair goes back in only at a key above the one just taken)
