@@ -27,6 +27,11 @@ target_link_libraries(cluster_bench PRIVATE CGAL::CGAL)
 add_executable(cluster_memory cluster_memory.cpp)
 target_link_libraries(cluster_memory PRIVATE plinth_engine TBB::tbb plinth_warnings)
 
+# how dear a line another core wrote is (the state of the machine the 2-thread figures depend on)
+find_package(Threads REQUIRED)
+add_executable(core_latency core_latency.cpp)
+target_link_libraries(core_latency PRIVATE Threads::Threads plinth_warnings)
+
 # the regression gate's workload (bench/gate.sh runs it under callgrind)
 add_executable(plinth_gate gate.cpp)
 target_link_libraries(plinth_gate PRIVATE plinth_engine TBB::tbb plinth_warnings)
