@@ -108,10 +108,8 @@ int main(int argc, char** argv) {
     // each read right after a fresh write on CPU 0, on CPU 0 and then on CPU 1
     double chase_ns[2] = {0, 0}, sweep_ns[2] = {0, 0};
     for (int reader = 0; reader < 2; ++reader) {
-      if (!on_cpu(0, write) ||
-          !on_cpu(reader, [&] { chase_ns[reader] = ns_per_step(n, chase); }) ||
-          !on_cpu(0, write) ||
-          !on_cpu(reader, [&] { sweep_ns[reader] = ns_per_step(n, sweep); })) {
+      if (!on_cpu(0, write) || !on_cpu(reader, [&] { chase_ns[reader] = ns_per_step(n, chase); }) ||
+          !on_cpu(0, write) || !on_cpu(reader, [&] { sweep_ns[reader] = ns_per_step(n, sweep); })) {
         std::fprintf(stderr, "core_latency: cannot run on CPU %d\n", reader);
         return 1;
       }

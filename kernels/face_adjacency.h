@@ -41,10 +41,10 @@ struct FaceAdjacency {
 /// vertices are walked in runs, and the dual graph built face by face, on the parallel pool; the
 /// arrays are the same for any number of threads.
 ///
-/// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^29 faces and 2^31 - 1 vertices (else
-/// std::invalid_argument: face sides, edges and vertices are numbered in 32-bit integers). Faces
-/// that repeat a vertex get -1 for the degenerate edge and still join the dual graph through their
-/// other edges.
+/// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^29 faces and 2^31 - 1 vertices
+/// (else std::invalid_argument: face sides, edges and vertices are numbered in 32-bit integers).
+/// Faces that repeat a vertex get -1 for the degenerate edge and still join the dual graph through
+/// their other edges.
 FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices);
 
 }  // namespace plinth

@@ -151,14 +151,14 @@ void eigenvalues_from_zero_3(const double* t, const double* q, const double* d, 
     __m128d x = _mm_and_pd(active, x1);
     // two Newton steps: on while the cubic is positive and falling and a step makes progress
     for (int step = 0; step < 2; ++step) {
-      const __m128d p = _mm_add_pd(
-          _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(_mm_sub_pd(t2, x), x), q2), x), d2);
+      const __m128d p =
+          _mm_add_pd(_mm_mul_pd(_mm_sub_pd(_mm_mul_pd(_mm_sub_pd(t2, x), x), q2), x), d2);
       const __m128d dp = _mm_sub_pd(
           _mm_mul_pd(_mm_add_pd(_mm_mul_pd(minus_three, x), _mm_mul_pd(two, t2)), x), q2);
       const __m128d next = _mm_sub_pd(x, _mm_div_pd(p, dp));
-      active = _mm_and_pd(active, _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(p, zero),
-                                                        _mm_cmplt_pd(dp, zero)),
-                                             _mm_cmpgt_pd(next, x)));
+      active =
+          _mm_and_pd(active, _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(p, zero), _mm_cmplt_pd(dp, zero)),
+                                        _mm_cmpgt_pd(next, x)));
       x = _mm_or_pd(_mm_and_pd(active, next), _mm_andnot_pd(active, x));
     }
     // (at least 0, as the scalar's max)
