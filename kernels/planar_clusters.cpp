@@ -134,16 +134,17 @@ double smallest_eigenvalue_from_zero(const Moments& M, int steps) {
   return x1 > 0 ? smallest_eigenvalue_from_below(M, x1, steps - 1) : 0.0;
 }
 
-// smallest_eigenvalue_from_zero(M, 3) of n covariances at once, by their invariants t, q and d,
-// two to an SSE2 register: the same steps, each lane stopping where the scalar loop would break
-// (a lane that stops keeps its value), so the same values bit for bit
-void eigenvalues_from_zero_3(const double* t, const double* q, const double* d, double* out,
-                             size_t n) {
+// smallest_eigenvalue_from_zero(M[i], 3) for n moments at once, two to an SSE2 register: the
+// same steps, each lane stopping where the scalar loop would break (a lane that stops keeps its
+// value), so the same values bit for bit
+void eigenvalues_from_zero_3(const Moments* M, double* out, size_t n) {
   size_t i = 0;
   const __m128d zero = _mm_setzero_pd();
   const __m128d minus_three = _mm_set1_pd(-3.0), two = _mm_set1_pd(2.0);
   for (; i + 2 <= n; i += 2) {
-    const __m128d t2 = _mm_loadu_pd(t + i), q2 = _mm_loadu_pd(q + i), d2 = _mm_loadu_pd(d + i);
+    // (lane 0 is M[i], lane 1 M[i + 1])
+    const __m128d t2 = _mm_set_pd(M[i + 1].t, M[i].t), q2 = _mm_set_pd(M[i + 1].q, M[i].q),
+                  d2 = _mm_set_pd(M[i + 1].d, M[i].d);
     // the closed-form first step, where the cubic at 0 is positive and falling
     const __m128d x1 = _mm_div_pd(d2, q2);
     __m128d active = _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(d2, zero), _mm_cmpgt_pd(q2, zero)),
@@ -165,11 +166,7 @@ void eigenvalues_from_zero_3(const double* t, const double* q, const double* d, 
     _mm_storeu_pd(out + i, _mm_and_pd(_mm_cmpgt_pd(x, zero), x));
   }
   for (; i < n; ++i) {
-    Moments M{};
-    M.t = t[i];
-    M.q = q[i];
-    M.d = d[i];
-    out[i] = smallest_eigenvalue_from_zero(M, 3);
+    out[i] = smallest_eigenvalue_from_zero(M[i], 3);
   }
 }
 
@@ -734,7 +731,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     entries.reserve(pairs.size());
     // (in batches: the merged moments of each pair, then the batch's eigenvalue bounds at once)
     constexpr size_t kBatch = 64;
-    std::array<double, kBatch> batch_t, batch_q, batch_d, batch_lambda, batch_area, batch_spread;
+    std::array<Moments, kBatch> batch;
+    std::array<double, kBatch> batch_lambda;
     std::array<std::pair<int32_t, int32_t>, kBatch> batch_pair;
     for (size_t i = 0; i < pairs.size();) {
       size_t n = 0;
@@ -742,20 +740,14 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         const auto [f, g] = pairs[i];
         const int32_t a = find(slot(f)), b = find(slot(g));
         if (a != b) {
-          const Moments M = merged(clusters[size_t(a)], clusters[size_t(b)]);
-          batch_t[n] = M.t;
-          batch_q[n] = M.q;
-          batch_d[n] = M.d;
-          batch_area[n] = M.area;
-          batch_spread[n] = std::max(0.0, M.area - M.ns.norm());  // (as cost_of)
+          batch[n] = merged(clusters[size_t(a)], clusters[size_t(b)]);
           batch_pair[n++] = {f, g};
         }
       }
-      eigenvalues_from_zero_3(batch_t.data(), batch_q.data(), batch_d.data(), batch_lambda.data(),
-                              n);
+      eigenvalues_from_zero_3(batch.data(), batch_lambda.data(), n);
       for (size_t k = 0; k < n; ++k) {
-        const double cost = batch_lambda[k] * batch_area[k] * inv_t2 + batch_spread[k];
-        entries.push_back(key_of({cost, batch_pair[k].first, batch_pair[k].second}));
+        entries.push_back(key_of({cost_of(batch[k], batch_lambda[k], inv_t2), batch_pair[k].first,
+                                  batch_pair[k].second}));
       }
     }
     // (monotone: a pair goes back in only at a key above the one just taken)
