@@ -20,25 +20,34 @@ struct CsFree {
 };
 using CsPtr = std::unique_ptr<cs_di, CsFree>;
 
+// a face side as a walk finds it: its place 3 f + k, its edge, and the other face of that edge
+// where the edge is of two sides of two faces (else -1)
+struct SideEdge {
+  int32_t side, edge, other;
+};
+
 // the edges of a range of vertices, numbered from 0 within the range
 struct EdgeRun {
   std::vector<std::array<int32_t, 2>> edge_vertices;
   std::vector<int32_t> edge_faces;
   std::vector<int64_t> edge_face_offsets;  // one past each edge's faces, from the run's start
-  // the face sides given an edge, (3 f + k, edge), where the run's edges are not yet the global
-  // ones (the sides are then set once the runs are laid end to end)
-  std::vector<std::array<int32_t, 2>> sides;
+  // the face sides given an edge, where the run's edges are not yet the global ones, by the
+  // block of faces they lie in (the sides are then set block by block, once the runs are laid
+  // end to end)
+  std::vector<std::vector<SideEdge>> sides;
 };
 
 // The edges (a, b), b > a, of the vertices a in [v0, v1), in (a, b) order, into run, and the
-// edge of each face side: into face_edges where the run is the only one (its numbers are then
-// the global ones), else into run.sides. SV lists the sides 3 f + k that each vertex owns (the
+// edge and other face of each face side: into face_edges and side_other where the run is the
+// only one (its numbers are then the global ones), else into run.sides, by blocks of
+// `block_sides` sides. SV lists the sides 3 f + k that each vertex owns (the
 // sides (F(f, k), F(f, k + 1)) whose lower vertex it is), ascending: each as its other vertex b
 // and its place, b << 32 | 3 f + k, sorted by insertion (a vertex has few), then grouped into
 // edges; the faces of an edge come out ascending, a face that repeats a vertex (two sides on
 // one edge) once.
 void walk_vertices(const cs_di& SV, const MatX3i& F, int64_t v0, int64_t v1, bool only_run,
-                   EdgeRun& run, std::vector<int32_t>& face_edges) {
+                   int64_t block_sides, EdgeRun& run, std::vector<int32_t>& face_edges,
+                   std::vector<int32_t>& side_other) {
   const int64_t nnz = SV.p[SV.n];
   // room for the run's edges: each side is of one edge and one edge face at most
   const size_t entries = size_t(SV.p[v1] - SV.p[v0]);
@@ -46,14 +55,17 @@ void walk_vertices(const cs_di& SV, const MatX3i& F, int64_t v0, int64_t v1, boo
   run.edge_faces.reserve(entries + 64);
   run.edge_face_offsets.reserve(entries / 2 + 64);
   if (!only_run) {
-    run.sides.reserve(entries + 64);
+    for (std::vector<SideEdge>& block : run.sides) {
+      block.reserve(entries / run.sides.size() + 64);
+    }
   }
-  // side s is edge e
-  const auto set_side = [&](int32_t s, int32_t e) {
+  // side s is of edge e, across which lies face g (or -1)
+  const auto set_side = [&](int32_t s, int32_t e, int32_t g) {
     if (only_run) {
       face_edges[size_t(s)] = e;
+      side_other[size_t(s)] = g;
     } else {
-      run.sides.push_back({s, e});
+      run.sides[size_t(s / block_sides)].push_back({s, e, g});
     }
   };
   std::vector<uint64_t> sides;
@@ -84,21 +96,36 @@ void walk_vertices(const cs_di& SV, const MatX3i& F, int64_t v0, int64_t v1, boo
       }
       sides[t] = x;
     }
-    // one edge for each b, listing its faces
+    // one edge for each b, listing its faces; an edge of two sides of two faces gives each side
+    // the other face
     for (size_t t = 0; t < n;) {
       const int32_t b = int32_t(sides[t] >> 32);
       const int32_t e = static_cast<int32_t>(run.edge_vertices.size());
       run.edge_vertices.push_back({static_cast<int32_t>(a), b});
-      int32_t last_face = -1;
-      for (; t < n && int32_t(sides[t] >> 32) == b; ++t) {
-        const int32_t s = int32_t(uint32_t(sides[t]));
-        const int32_t f = s / 3;
-        if (f != last_face) {
-          run.edge_faces.push_back(f);  // (a face repeating a vertex has two sides here)
-          last_face = f;
-        }
-        set_side(s, e);
+      size_t t1 = t + 1;
+      while (t1 < n && int32_t(sides[t1] >> 32) == b) {
+        ++t1;
       }
+      const int32_t s0 = int32_t(uint32_t(sides[t])), f0 = s0 / 3;
+      if (t1 == t + 2 && int32_t(uint32_t(sides[t + 1])) / 3 != f0) {
+        const int32_t s1 = int32_t(uint32_t(sides[t + 1])), f1 = s1 / 3;
+        run.edge_faces.push_back(f0);
+        run.edge_faces.push_back(f1);
+        set_side(s0, e, f1);
+        set_side(s1, e, f0);
+      } else {
+        int32_t last_face = -1;
+        for (size_t u = t; u < t1; ++u) {
+          const int32_t s = int32_t(uint32_t(sides[u]));
+          const int32_t f = s / 3;
+          if (f != last_face) {
+            run.edge_faces.push_back(f);  // (a face repeating a vertex has two sides here)
+            last_face = f;
+          }
+          set_side(s, e, -1);
+        }
+      }
+      t = t1;
       run.edge_face_offsets.push_back(static_cast<int64_t>(run.edge_faces.size()));
     }
   }
@@ -167,13 +194,20 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
 
   // The edges, walked in vertex runs (at once where the pool has threads; one run on one
   // thread), each run numbering its own edges; the runs' edges are then laid end to end, and
-  // the face sides set to their global numbers (by one thread: the sides of a face lie in
-  // different runs, and threads setting them at once would share the cache lines). The edges
-  // come out the same for any number of runs, in (first vertex, second vertex) order
+  // the face sides set to their global numbers block of faces by block (the sides of a face lie
+  // in different runs, and runs setting them at once would share the cache lines; each block's
+  // sides are set by one thread). The edges come out the same for any number of runs, in (first
+  // vertex, second vertex) order. Each face side also gets the other face of its edge where the
+  // edge is of two faces, so that the dual graph is read off the sides (most faces) without
+  // looking the edges up
   const int64_t nnz = SV->p[num_vertices];
   const int64_t kEntriesPerRun = 8192;
   const int64_t num_runs =
       parallel_threads() > 1 ? std::clamp<int64_t>(nnz / kEntriesPerRun, 1, 64) : 1;
+  // the blocks: runs of kFacesPerBlock faces (whole cache lines of face_edges)
+  constexpr int64_t kFacesPerBlock = 2048;
+  const int64_t num_blocks = num_runs == 1 ? 1 : (nf + kFacesPerBlock - 1) / kFacesPerBlock;
+  std::vector<int32_t> side_other(static_cast<size_t>(ns), -1);
   // run r: the vertices from first[r], splitting the sides about evenly
   std::vector<int64_t> first(size_t(num_runs) + 1, num_vertices);
   for (int64_t r = 0; r < num_runs; ++r) {
@@ -181,8 +215,9 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   }
   std::vector<EdgeRun> runs(static_cast<size_t>(num_runs));
   parallel_for(int64_t(0), num_runs, [&](int64_t r) {
-    walk_vertices(*SV, F, first[size_t(r)], first[size_t(r) + 1], num_runs == 1, runs[size_t(r)],
-                  adj.face_edges);
+    runs[size_t(r)].sides.resize(num_runs == 1 ? 0 : size_t(num_blocks));
+    walk_vertices(*SV, F, first[size_t(r)], first[size_t(r) + 1], num_runs == 1,
+                  3 * kFacesPerBlock, runs[size_t(r)], adj.face_edges, side_other);
   });
   SV.reset();
 
@@ -214,62 +249,72 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
         adj.edge_face_offsets[size_t(e0) + e + 1] = q0 + run.edge_face_offsets[e];
       }
     });
-    for (size_t r = 0; r < size_t(num_runs); ++r) {
-      for (const auto& [side, e] : runs[r].sides) {
-        adj.face_edges[size_t(side)] = e + int32_t(edge_start[r]);
-      }
-    }
   }
-  runs.clear();
 
   // the dual graph, face by face in parallel: each face's neighbours are the other faces of its
   // distinct edges. First their number, then (after the offsets) the neighbours themselves, in
-  // (neighbour, edge) order so the graph does not depend on edge order. A face of three edges of
-  // two faces each (most faces) goes without a branch: which side comes first, and which face of
-  // an edge is the other, are coin tosses on scanned meshes
-  constexpr int64_t kFacesPerRange = 8192;
+  // (neighbour, edge) order so the graph does not depend on edge order. A face whose three sides
+  // each have an other face (most faces) is read off its sides, without a branch: which side
+  // comes first is a coin toss on scanned meshes
   const auto valence = [&](int32_t e) { return adj.edge_valence(size_t(e)); };
   const auto interior = [&](int64_t f) {
-    const int32_t* e = &adj.face_edges[size_t(3 * f)];
-    return e[0] >= 0 && e[1] >= 0 && e[2] >= 0 && valence(e[0]) == 2 && valence(e[1]) == 2 &&
-           valence(e[2]) == 2;
+    const int32_t* o = &side_other[size_t(3 * f)];
+    return o[0] >= 0 && o[1] >= 0 && o[2] >= 0;
   };
   adj.neighbor_offsets.resize(static_cast<size_t>(nf + 1));
   adj.neighbor_offsets[0] = 0;
-  parallel_for_ranges(int64_t(0), nf, kFacesPerRange, [&](const IndexRange<int64_t>& range) {
-    for (int64_t f = range.begin(); f < range.end(); ++f) {
-      // the number of its neighbours
-      std::array<int32_t, 3> edges;
-      const int n = distinct_edges(adj.face_edges, f, edges);
-      int64_t count = 0;
-      for (int j = 0; j < n; ++j) {
-        count += valence(edges[size_t(j)]) - 1;
+  // the number of neighbours of the faces [f0, f1)
+  const auto count_neighbors = [&](int64_t f0, int64_t f1) {
+    for (int64_t f = f0; f < f1; ++f) {
+      int64_t count = 3;
+      if (!interior(f)) {
+        std::array<int32_t, 3> edges;
+        const int n = distinct_edges(adj.face_edges, f, edges);
+        count = 0;
+        for (int j = 0; j < n; ++j) {
+          count += valence(edges[size_t(j)]) - 1;
+        }
       }
       adj.neighbor_offsets[size_t(f + 1)] = count;
     }
-  });
+  };
+  if (num_runs == 1) {
+    count_neighbors(0, nf);
+  } else {
+    // each block's sides from every run, then its faces' neighbour counts
+    parallel_for(int64_t(0), num_blocks, [&](int64_t b) {
+      for (size_t r = 0; r < size_t(num_runs); ++r) {
+        const int32_t e0 = int32_t(edge_start[r]);
+        for (const SideEdge& x : runs[r].sides[size_t(b)]) {
+          adj.face_edges[size_t(x.side)] = x.edge + e0;
+          side_other[size_t(x.side)] = x.other;
+        }
+      }
+      count_neighbors(b * kFacesPerBlock, std::min(nf, (b + 1) * kFacesPerBlock));
+    });
+  }
+  runs.clear();
   for (int64_t f = 0; f < nf; ++f) {
     adj.neighbor_offsets[size_t(f + 1)] += adj.neighbor_offsets[size_t(f)];
   }
   adj.neighbors.resize(static_cast<size_t>(adj.neighbor_offsets.back()));
   adj.neighbor_edges.resize(adj.neighbors.size());
-  parallel_for_ranges(int64_t(0), nf, kFacesPerRange, [&](const IndexRange<int64_t>& range) {
+  parallel_for_ranges(int64_t(0), nf, kFacesPerBlock, [&](const IndexRange<int64_t>& range) {
     for (int64_t f = range.begin(); f < range.end(); ++f) {
       const size_t lo = size_t(adj.neighbor_offsets[size_t(f)]);
       if (interior(f)) {
-        // the other face across each side (the two faces of an edge xor f), as (face, edge)
-        // keys, sorted by a network of selects
+        // the other face across each side, as (face, edge) keys, sorted by a network of selects
         std::array<uint64_t, 3> key;
         for (size_t k = 0; k < 3; ++k) {
-          const int32_t e = adj.face_edges[size_t(3 * f) + k];
-          const int64_t q = adj.edge_face_offsets[size_t(e)];
-          const int32_t g = adj.edge_faces[size_t(q)] ^ adj.edge_faces[size_t(q + 1)] ^ int32_t(f);
-          key[k] = (uint64_t(uint32_t(g)) << 32) | uint32_t(e);
+          key[k] = (uint64_t(uint32_t(side_other[size_t(3 * f) + k])) << 32) |
+                   uint32_t(adj.face_edges[size_t(3 * f) + k]);
         }
+        // (a swap by a mask: GCC makes std::min and std::max here into branches, which a
+        // scanned mesh's random order mispredicts half the time)
         const auto order = [&](size_t i, size_t j) {
-          const uint64_t a = std::min(key[i], key[j]), b = std::max(key[i], key[j]);
-          key[i] = a;
-          key[j] = b;
+          const uint64_t swap = (key[i] ^ key[j]) & (uint64_t(0) - uint64_t(key[j] < key[i]));
+          key[i] ^= swap;
+          key[j] ^= swap;
         };
         order(0, 1);
         order(1, 2);

@@ -162,6 +162,36 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeSoupForAnyThreadCount) {
   EXPECT_EQ(one.neighbor_edges, two.neighbor_edges);
 }
 
+TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeGridForAnyThreadCount) {
+  // a grid of 28,800 faces (walked in many runs and set in many blocks where the pool has
+  // threads), most faces of three edges of two faces each, with the cases around them: a face
+  // repeating a vertex on a border edge (that edge then has three sides of two faces), one on an
+  // inner edge, a border face listed twice (two of its edges then have three faces, its border
+  // edge two sides of two faces), and faces at the grid's last vertices
+  const int n = 120;
+  MatX3i F = test::grid_faces(n);
+  const int last = (n + 1) * (n + 1) - 1;
+  const int extra[][3] = {{0, 1, 0}, {n + 2, n + 3, n + 2}, {2 * n, 2 * n + 1, 2 * n + 1},
+                          {last - 1, last, last - n - 1}};
+  const Eigen::Index nf = F.rows();
+  F.conservativeResize(nf + 5, 3);
+  for (int i = 0; i < 4; ++i) {
+    F.row(nf + i) << extra[i][0], extra[i][1], extra[i][2];
+  }
+  F.row(nf + 4) = F.row(2);  // (face 2 has the border edge (1, 2))
+  const FaceAdjacency two = face_adjacency(F, last + 1);
+  expect_matches_edge_map(F, two);
+  tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  const FaceAdjacency one = face_adjacency(F, last + 1);
+  EXPECT_EQ(one.edge_vertices, two.edge_vertices);
+  EXPECT_EQ(one.edge_face_offsets, two.edge_face_offsets);
+  EXPECT_EQ(one.edge_faces, two.edge_faces);
+  EXPECT_EQ(one.face_edges, two.face_edges);
+  EXPECT_EQ(one.neighbor_offsets, two.neighbor_offsets);
+  EXPECT_EQ(one.neighbors, two.neighbors);
+  EXPECT_EQ(one.neighbor_edges, two.neighbor_edges);
+}
+
 TEST(FaceAdjacency, VertexIdsPastThirtyOneBitsAreRefused) {
   // (CXSparse's int form numbers the incidence's rows, the vertices and one row past them, in
   // 32 bits)
