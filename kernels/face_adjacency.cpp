@@ -40,11 +40,11 @@ struct EdgeRun {
 // The edges (a, b), b > a, of the vertices a in [v0, v1), in (a, b) order, into run, and the
 // edge and other face of each face side: into face_edges and side_other where the run is the
 // only one (its numbers are then the global ones), else into run.sides, by blocks of
-// `block_sides` sides. SV lists the sides 3 f + k that each vertex owns (the
-// sides (F(f, k), F(f, k + 1)) whose lower vertex it is), ascending: each as its other vertex b
-// and its place, b << 32 | 3 f + k, sorted by insertion (a vertex has few), then grouped into
-// edges; the faces of an edge come out ascending, a face that repeats a vertex (two sides on
-// one edge) once.
+// `block_sides` sides (no room kept ahead: a run's sides mostly fall in a few blocks). SV lists the
+// sides 3 f + k that each vertex owns (the sides (F(f, k), F(f, k + 1)) whose lower vertex it is),
+// ascending: each as its other vertex b and its place, b << 32 | 3 f + k, sorted by insertion (a
+// vertex has few), then grouped into edges; the faces of an edge come out ascending, a face that
+// repeats a vertex (two sides on one edge) once.
 void walk_vertices(const cs_di& SV, const MatX3i& F, int64_t v0, int64_t v1, bool only_run,
                    int64_t block_sides, EdgeRun& run, std::vector<int32_t>& face_edges,
                    std::vector<int32_t>& side_other) {
@@ -54,11 +54,6 @@ void walk_vertices(const cs_di& SV, const MatX3i& F, int64_t v0, int64_t v1, boo
   run.edge_vertices.reserve(entries / 2 + 64);
   run.edge_faces.reserve(entries + 64);
   run.edge_face_offsets.reserve(entries / 2 + 64);
-  if (!only_run) {
-    for (std::vector<SideEdge>& block : run.sides) {
-      block.reserve(entries / run.sides.size() + 64);
-    }
-  }
   // side s is of edge e, across which lies face g (or -1)
   const auto set_side = [&](int32_t s, int32_t e, int32_t g) {
     if (only_run) {
@@ -204,9 +199,10 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   const int64_t kEntriesPerRun = 8192;
   const int64_t num_runs =
       parallel_threads() > 1 ? std::clamp<int64_t>(nnz / kEntriesPerRun, 1, 64) : 1;
-  // the blocks: runs of kFacesPerBlock faces (whole cache lines of face_edges)
-  constexpr int64_t kFacesPerBlock = 2048;
-  const int64_t num_blocks = num_runs == 1 ? 1 : (nf + kFacesPerBlock - 1) / kFacesPerBlock;
+  // the blocks: up to 64 runs of faces, of at least 2,048 faces (but the last) and a multiple of
+  // 16 (whole cache lines of face_edges)
+  const int64_t num_blocks = num_runs == 1 ? 1 : std::clamp<int64_t>(nf / 2048, 1, 64);
+  const int64_t faces_per_block = ((nf + num_blocks - 1) / num_blocks + 15) / 16 * 16;
   std::vector<int32_t> side_other(static_cast<size_t>(ns), -1);
   // run r: the vertices from first[r], splitting the sides about evenly
   std::vector<int64_t> first(size_t(num_runs) + 1, num_vertices);
@@ -217,7 +213,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   parallel_for(int64_t(0), num_runs, [&](int64_t r) {
     runs[size_t(r)].sides.resize(num_runs == 1 ? 0 : size_t(num_blocks));
     walk_vertices(*SV, F, first[size_t(r)], first[size_t(r) + 1], num_runs == 1,
-                  3 * kFacesPerBlock, runs[size_t(r)], adj.face_edges, side_other);
+                  3 * faces_per_block, runs[size_t(r)], adj.face_edges, side_other);
   });
   SV.reset();
 
@@ -290,7 +286,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
           side_other[size_t(x.side)] = x.other;
         }
       }
-      count_neighbors(b * kFacesPerBlock, std::min(nf, (b + 1) * kFacesPerBlock));
+      count_neighbors(std::min(nf, b * faces_per_block), std::min(nf, (b + 1) * faces_per_block));
     });
   }
   runs.clear();
@@ -299,7 +295,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   }
   adj.neighbors.resize(static_cast<size_t>(adj.neighbor_offsets.back()));
   adj.neighbor_edges.resize(adj.neighbors.size());
-  parallel_for_ranges(int64_t(0), nf, kFacesPerBlock, [&](const IndexRange<int64_t>& range) {
+  parallel_for_ranges(int64_t(0), nf, int64_t(2048), [&](const IndexRange<int64_t>& range) {
     for (int64_t f = range.begin(); f < range.end(); ++f) {
       const size_t lo = size_t(adj.neighbor_offsets[size_t(f)]);
       if (interior(f)) {

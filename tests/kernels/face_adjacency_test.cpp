@@ -171,7 +171,9 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeGridForAnyThreadCount) {
   const int n = 120;
   MatX3i F = test::grid_faces(n);
   const int last = (n + 1) * (n + 1) - 1;
-  const int extra[][3] = {{0, 1, 0}, {n + 2, n + 3, n + 2}, {2 * n, 2 * n + 1, 2 * n + 1},
+  const int extra[][3] = {{0, 1, 0},
+                          {n + 2, n + 3, n + 2},
+                          {2 * n, 2 * n + 1, 2 * n + 1},
                           {last - 1, last, last - n - 1}};
   const Eigen::Index nf = F.rows();
   F.conservativeResize(nf + 5, 3);
