@@ -35,11 +35,12 @@ struct FaceAdjacency {
 /// Uses an incidence matrix through CXSparse (its 32-bit `cs_di` form): each face side
 /// (F(f, k), F(f, k + 1)) is a column holding its lower vertex, and the transpose lists the sides
 /// each vertex owns; each vertex then sorts its sides by their other vertex to enumerate each
-/// edge once, with its faces. This costs O(F log d) for vertex degree d, and avoids the sparse
-/// product F·Fᵀ. (Walking the transpose of the face-vertex incidence Fᵀ instead, as before, met
-/// each side from both of its vertices, keeping it at one: 28% slower on the YCB mug.) The
-/// vertices are walked in runs, and the dual graph built face by face, on the parallel pool; the
-/// arrays are the same for any number of threads.
+/// edge once, with its faces; an edge of two faces gives each of its two sides the other face,
+/// so that the dual graph reads most faces' neighbours off their sides. This costs O(F log d) for
+/// vertex degree d, and avoids the sparse product F·Fᵀ. (Walking the transpose of the face-vertex
+/// incidence Fᵀ instead, as before, met each side from both of its vertices, keeping it at one: 28%
+/// slower on the YCB mug.) The vertices are walked in runs, and the dual graph built face by face,
+/// on the parallel pool; the arrays are the same for any number of threads.
 ///
 /// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^29 faces and 2^31 - 1 vertices
 /// (else std::invalid_argument: face sides, edges and vertices are numbered in 32-bit integers).
