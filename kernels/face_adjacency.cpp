@@ -189,9 +189,9 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
 
   // The edges, walked in vertex runs (at once where the pool has threads; one run on one
   // thread), each run numbering its own edges; the runs' edges are then laid end to end, and
-  // the face sides set to their global numbers block of faces by block (the sides of a face lie
-  // in different runs, and runs setting them at once would share the cache lines; each block's
-  // sides are set by one thread). The edges come out the same for any number of runs, in (first
+  // the face sides then set to their global numbers one block of faces at a time, each block
+  // by one thread (the sides of a face lie in different runs, and runs setting them at once
+  // would share the cache lines). The edges come out the same for any number of runs, in (first
   // vertex, second vertex) order. Each face side also gets the other face of its edge where the
   // edge is of two faces, so that the dual graph is read off the sides (most faces) without
   // looking the edges up
@@ -199,8 +199,8 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   const int64_t kEntriesPerRun = 8192;
   const int64_t num_runs =
       parallel_threads() > 1 ? std::clamp<int64_t>(nnz / kEntriesPerRun, 1, 64) : 1;
-  // the blocks: up to 64 runs of faces, of at least 2,048 faces (but the last) and a multiple of
-  // 16 (whole cache lines of face_edges)
+  // the blocks: up to 64 ranges of faces, of at least 2,048 faces (but the last) and a multiple
+  // of 16 (whole cache lines of face_edges)
   const int64_t num_blocks = num_runs == 1 ? 1 : std::clamp<int64_t>(nf / 2048, 1, 64);
   const int64_t faces_per_block = ((nf + num_blocks - 1) / num_blocks + 15) / 16 * 16;
   std::vector<int32_t> side_other(static_cast<size_t>(ns), -1);
@@ -299,7 +299,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
     for (int64_t f = range.begin(); f < range.end(); ++f) {
       const size_t lo = size_t(adj.neighbor_offsets[size_t(f)]);
       if (interior(f)) {
-        // the other face across each side, as (face, edge) keys, sorted by a network of selects
+        // the other face across each side, as (face, edge) keys, sorted by a network of swaps
         std::array<uint64_t, 3> key;
         for (size_t k = 0; k < 3; ++k) {
           key[k] = (uint64_t(uint32_t(side_other[size_t(3 * f) + k])) << 32) |

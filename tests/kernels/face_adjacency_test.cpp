@@ -116,6 +116,17 @@ void expect_matches_edge_map(const MatX3i& F, const FaceAdjacency& adj) {
   }
 }
 
+// a and b hold the same arrays
+void expect_same_arrays(const FaceAdjacency& a, const FaceAdjacency& b) {
+  EXPECT_EQ(a.edge_vertices, b.edge_vertices);
+  EXPECT_EQ(a.edge_face_offsets, b.edge_face_offsets);
+  EXPECT_EQ(a.edge_faces, b.edge_faces);
+  EXPECT_EQ(a.face_edges, b.face_edges);
+  EXPECT_EQ(a.neighbor_offsets, b.neighbor_offsets);
+  EXPECT_EQ(a.neighbors, b.neighbors);
+  EXPECT_EQ(a.neighbor_edges, b.neighbor_edges);
+}
+
 TEST(FaceAdjacency, MatchesAnEdgeMapOnAGrid) {
   // a 20 x 20 grid of quads split into triangles, with a few faces repeating a vertex
   const int n = 20;
@@ -153,13 +164,7 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeSoupForAnyThreadCount) {
   // the same arrays on one thread
   tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   const FaceAdjacency one = face_adjacency(F, 3000);
-  EXPECT_EQ(one.edge_vertices, two.edge_vertices);
-  EXPECT_EQ(one.edge_face_offsets, two.edge_face_offsets);
-  EXPECT_EQ(one.edge_faces, two.edge_faces);
-  EXPECT_EQ(one.face_edges, two.face_edges);
-  EXPECT_EQ(one.neighbor_offsets, two.neighbor_offsets);
-  EXPECT_EQ(one.neighbors, two.neighbors);
-  EXPECT_EQ(one.neighbor_edges, two.neighbor_edges);
+  expect_same_arrays(one, two);
 }
 
 TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeGridForAnyThreadCount) {
@@ -185,13 +190,7 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeGridForAnyThreadCount) {
   expect_matches_edge_map(F, two);
   tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   const FaceAdjacency one = face_adjacency(F, last + 1);
-  EXPECT_EQ(one.edge_vertices, two.edge_vertices);
-  EXPECT_EQ(one.edge_face_offsets, two.edge_face_offsets);
-  EXPECT_EQ(one.edge_faces, two.edge_faces);
-  EXPECT_EQ(one.face_edges, two.face_edges);
-  EXPECT_EQ(one.neighbor_offsets, two.neighbor_offsets);
-  EXPECT_EQ(one.neighbors, two.neighbors);
-  EXPECT_EQ(one.neighbor_edges, two.neighbor_edges);
+  expect_same_arrays(one, two);
 }
 
 TEST(FaceAdjacency, VertexIdsPastThirtyOneBitsAreRefused) {
