@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "kernels/planar_clusters.h"
 
+#include <emmintrin.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <emmintrin.h>
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -54,7 +55,7 @@ struct alignas(64) Cluster {
   double radius;  // |p - centroid| <= radius over the vertices
   // face normals lie within angle h of the normal, kept as cos h and sin h (no trigonometry)
   double cos_h, sin_h;
-  int32_t head, tail;  // member faces, linked through `next`
+  int32_t head, tail;  // the slots of its first and last members, linked through member_next
   bool has_normals;    // false: no face with a normal yet
 };
 static_assert(sizeof(Cluster) == 192);
@@ -469,8 +470,16 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // starts as a cluster of its own or roots a coplanar patch (first writes cost page faults)
   const std::unique_ptr<Cluster[]> clusters =
       std::make_unique_for_overwrite<Cluster[]>(static_cast<size_t>(nf));
-  DisjointSets sets(static_cast<size_t>(nf));              // over slots
-  std::vector<int32_t> next(static_cast<size_t>(nf), -1);  // member lists, by face
+  DisjointSets sets(static_cast<size_t>(nf));  // over slots
+  // the faces of each part, ascending: face_of_slot; and slot_of_face, its inverse (made below)
+  std::vector<int32_t> face_of_slot(static_cast<size_t>(nf));
+  std::vector<int32_t> slot_of_face(static_cast<size_t>(nf));
+  // each cluster's members, as a list of slots (each written first by its part's records, so
+  // the two threads never write one cache line of it as they merge)
+  const std::unique_ptr<int32_t[]> member_next =
+      std::make_unique_for_overwrite<int32_t[]>(static_cast<size_t>(nf));
+  // the coplanar patches, as lists of faces in face order (made below)
+  std::vector<int32_t> patch_next(static_cast<size_t>(nf), -1);
   // face f as a cluster of its own, in slot n
   auto init_face = [&](int32_t f, int32_t n) {
     Cluster& c = clusters[size_t(n)];
@@ -487,7 +496,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // a face without a plane of its own bounds its slab by the radius
     c.lo = has_normal ? 0.0 : -c.radius;
     c.hi = has_normal ? 0.0 : c.radius;
-    c.head = c.tail = f;
+    c.head = c.tail = n;
+    member_next[size_t(n)] = -1;
   };
   auto find = [&](int32_t x) { return sets.find(x); };
   auto merged = [&](const Cluster& A, const Cluster& B) {
@@ -502,12 +512,13 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   const auto breaks_bounds = [&](double lo, double hi, double min_cos) {
     return hi - lo > options.thickness || min_cos < cos_max_angle;
   };
-  // scan the member list from face `head`: the exact slab interval and squared radius about
+  // scan the member list from slot `head`: the exact slab interval and squared radius about
   // (n, c), and the largest face angle, widening lo, hi, radius2 and min_cos; stops early (and
   // returns false) at the first face where they break the bounds, as they then stay broken
   auto scan = [&](int32_t head, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double& lo,
                   double& hi, double& radius2, double& min_cos) {
-    for (int32_t f = head; f >= 0; f = next[size_t(f)]) {
+    for (int32_t member = head; member >= 0; member = member_next[size_t(member)]) {
+      const int32_t f = face_of_slot[size_t(member)];
       for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3d p = V.row(F(f, k)).transpose() - c;
         const double h = n.dot(p);
@@ -566,7 +577,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     const int32_t r = flat.find(f);
     ++patch_size[size_t(r)];
     if (r != f) {
-      next[size_t(patch_tail[size_t(r)])] = f;
+      patch_next[size_t(patch_tail[size_t(r)])] = f;
     }
     patch_tail[size_t(r)] = f;
   }
@@ -582,7 +593,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       }
     }
   });
-  // the faces of each part, ascending: face_of_slot; and slot_of_face, its inverse
+  // the faces of each part, ascending, and each face's slot
   std::vector<int64_t> part_offsets(size_t(num_parts) + 1, 0);
   for (int32_t f = 0; f < nf; ++f) {
     ++part_offsets[size_t(part[size_t(f)]) + 1];
@@ -590,8 +601,6 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   for (size_t p = 0; p < size_t(num_parts); ++p) {
     part_offsets[p + 1] += part_offsets[p];
   }
-  std::vector<int32_t> face_of_slot(static_cast<size_t>(nf));
-  std::vector<int32_t> slot_of_face(static_cast<size_t>(nf));
   {
     std::vector<int64_t> fill(part_offsets.begin(), part_offsets.end() - 1);
     for (int32_t f = 0; f < nf; ++f) {
@@ -606,11 +615,13 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // faces as their own
   const auto init_patch = [&](int32_t r, int32_t n) {
     Cluster& P = clusters[size_t(n)];
-    // the patch's moments, summed in face order
+    // the patch's moments, summed in face order, and its members listed by slot in that order
     double area = 0;
     Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
     Sym3 m2{0, 0, 0, 0, 0, 0};
-    for (int32_t f = r; f >= 0; f = next[size_t(f)]) {
+    for (int32_t f = r; f >= 0; f = patch_next[size_t(f)]) {
+      const int32_t g = patch_next[size_t(f)];
+      member_next[size_t(slot_of_face[size_t(f)])] = g >= 0 ? slot_of_face[size_t(g)] : -1;
       double f_area;
       Eigen::Vector3d f_m1, f_ns;
       Sym3 f_m2;
@@ -623,11 +634,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     const Fit m = fit(moments_of(area, m1, m2, ns), 0.0, inv_t2);
     // its exact slab, radius and largest face angle about the fitted plane
     double lo = 0, hi = 0, radius2 = 0, min_cos = 1;
-    if (!scan(r, m.normal, m.centroid, lo, hi, radius2, min_cos)) {
+    if (!scan(n, m.normal, m.centroid, lo, hi, radius2, min_cos)) {
       // a patch that crept past the bounds along many faces: every face its own cluster
-      for (int32_t f = r, g; f >= 0; f = g) {
-        g = next[size_t(f)];
-        next[size_t(f)] = -1;
+      for (int32_t f = r; f >= 0; f = patch_next[size_t(f)]) {
         init_face(f, slot_of_face[size_t(f)]);
       }
       return;
@@ -639,9 +648,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     set_plane(P, m, lo, hi, std::sqrt(radius2),
               {min_cos, std::sqrt(std::max(0.0, 1 - min_cos * min_cos))});
     P.has_normals = true;
-    P.head = r;
-    P.tail = patch_tail[size_t(r)];
-    for (int32_t f = next[size_t(r)]; f >= 0; f = next[size_t(f)]) {
+    P.head = n;
+    P.tail = slot_of_face[size_t(patch_tail[size_t(r)])];
+    for (int32_t f = patch_next[size_t(r)]; f >= 0; f = patch_next[size_t(f)]) {
       sets.attach(slot_of_face[size_t(f)], n);
     }
     patch_merges += patch_size[size_t(r)] - 1;
@@ -880,7 +889,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       A.ns += B.ns;
       set_plane(A, m, lo, hi, radius, half);
       A.has_normals = has_normals;
-      next[size_t(A.tail)] = B.head;
+      member_next[size_t(A.tail)] = B.head;
       A.tail = B.tail;
       sets.attach(hi_id, lo_id);
       ++version[size_t(lo_id)];
