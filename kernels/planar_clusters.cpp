@@ -612,8 +612,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
 
   std::atomic<int64_t> patch_merges{0};
   // the patch rooted at face r (in slot n) as one cluster, or (when it breaks the bounds) its
-  // faces as their own
-  const auto init_patch = [&](int32_t r, int32_t n) {
+  // faces as their own; the merges that makes
+  const auto init_patch = [&](int32_t r, int32_t n) -> int64_t {
     Cluster& P = clusters[size_t(n)];
     // the patch's moments, summed in face order, and its members listed by slot in that order
     double area = 0;
@@ -639,7 +639,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       for (int32_t f = r; f >= 0; f = patch_next[size_t(f)]) {
         init_face(f, slot_of_face[size_t(f)]);
       }
-      return;
+      return 0;
     }
     P.area = area;
     P.m1 = m1;
@@ -653,21 +653,24 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     for (int32_t f = patch_next[size_t(r)]; f >= 0; f = patch_next[size_t(f)]) {
       sets.attach(slot_of_face[size_t(f)], n);
     }
-    patch_merges += patch_size[size_t(r)] - 1;
+    return patch_size[size_t(r)] - 1;
   };
   // every face of part p as a cluster of its own or as its patch's root, in one pass over its
   // slots (a patch's other faces: their root's, in the same part)
   const auto part_records = [&](int p) {
     parallel_for_ranges(int32_t(part_offsets[size_t(p)]), int32_t(part_offsets[size_t(p) + 1]),
                         int32_t(1024), [&](const IndexRange<int32_t>& range) {
+                          // (the patches' merges counted here, added to the shared count once)
+                          int64_t merges = 0;
                           for (int32_t n = range.begin(); n < range.end(); ++n) {
                             const int32_t f = face_of_slot[size_t(n)];
                             if (patch_size[size_t(f)] == 1) {
                               init_face(f, n);
                             } else if (patch_size[size_t(f)] > 1) {
-                              init_patch(f, n);
+                              merges += init_patch(f, n);
                             }
                           }
+                          patch_merges += merges;
                         });
   };
 
