@@ -474,8 +474,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // the faces of each part, ascending: face_of_slot; and slot_of_face, its inverse (made below)
   std::vector<int32_t> face_of_slot(static_cast<size_t>(nf));
   std::vector<int32_t> slot_of_face(static_cast<size_t>(nf));
-  // each cluster's members, as a list of slots (each written first by its part's records, so
-  // the two threads never write one cache line of it as they merge)
+  // each cluster's members, as a list of slots: by slot, each part's lists lie in cache lines of
+  // its own, which the other part's thread does not write as it merges (by face, the two parts'
+  // faces shared a third of the lines)
   const std::unique_ptr<int32_t[]> member_next =
       std::make_unique_for_overwrite<int32_t[]>(static_cast<size_t>(nf));
   // the coplanar patches, as lists of faces in face order (made below)
