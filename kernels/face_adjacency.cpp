@@ -199,9 +199,11 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   const int64_t kEntriesPerRun = 8192;
   const int64_t num_runs =
       parallel_threads() > 1 ? std::clamp<int64_t>(nnz / kEntriesPerRun, 1, 64) : 1;
-  // the blocks: up to 64 ranges of faces, of at least 2,048 faces (but the last) and a multiple
-  // of 16 (whole cache lines of face_edges)
-  const int64_t num_blocks = num_runs == 1 ? 1 : std::clamp<int64_t>(nf / 2048, 1, 64);
+  // the blocks: up to 64 ranges of faces, of at least kFacesPerRange faces (but the last) and a
+  // multiple of 16 (whole cache lines of face_edges); the dual graph's pass below goes in ranges
+  // of that many faces too
+  constexpr int64_t kFacesPerRange = 2048;
+  const int64_t num_blocks = num_runs == 1 ? 1 : std::clamp<int64_t>(nf / kFacesPerRange, 1, 64);
   const int64_t faces_per_block = ((nf + num_blocks - 1) / num_blocks + 15) / 16 * 16;
   std::vector<int32_t> side_other(static_cast<size_t>(ns), -1);
   // run r: the vertices from first[r], splitting the sides about evenly
@@ -295,7 +297,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   }
   adj.neighbors.resize(static_cast<size_t>(adj.neighbor_offsets.back()));
   adj.neighbor_edges.resize(adj.neighbors.size());
-  parallel_for_ranges(int64_t(0), nf, int64_t(2048), [&](const IndexRange<int64_t>& range) {
+  parallel_for_ranges(int64_t(0), nf, kFacesPerRange, [&](const IndexRange<int64_t>& range) {
     for (int64_t f = range.begin(); f < range.end(); ++f) {
       const size_t lo = size_t(adj.neighbor_offsets[size_t(f)]);
       if (interior(f)) {
