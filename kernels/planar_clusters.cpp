@@ -258,11 +258,14 @@ void set_plane(Cluster& X, const Fit& m, double lo, double hi, double radius, An
   X.sin_h = half.s;
 }
 
-// what the merging knows of a cluster pair: both clusters' versions when it last looked, and
-// the key the pair then went back into the queue at (infinity: refused)
+// what the merging knows of a cluster pair: both clusters' versions when it last looked, the
+// key the pair then went back into the queue at (infinity: refused), and the eigenvalue bound
+// its key was then worked out from (key_eigenvalue; 32 bytes a slot with the pair's key, two to
+// a cache line)
 struct PairState {
   uint64_t versions = 0;
   double key = 0;
+  double lambda = 0;
 };
 
 // pair states by pair key (lower id << 32 | higher id, never 0: the ids differ), open
@@ -314,6 +317,7 @@ class PairStates {
     uint64_t key = 0;
     PairState state;
   };
+  static_assert(sizeof(Slot) == 32);
   size_t slot(uint64_t key) const {
     return size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & (slots_.size() - 1);
   }
@@ -723,7 +727,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // border; a merge goes into the cluster of the lower lowest face, and a cluster's root slot
   // is that of its lowest face
   struct Stats {
-    int64_t merges = 0, exact_checks = 0, queue_pops = 0, fits = 0;
+    int64_t merges = 0, exact_checks = 0, queue_pops = 0, fits = 0, refusals = 0;
   };
   auto run = [&](const std::vector<std::pair<int32_t, int32_t>>& pairs, bool of_faces,
                  Stats& out_stats) {
@@ -770,7 +774,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
 
     // refused and re-keyed pairs, with both clusters' versions then: the same pair is met
     // again through each dual edge of a shared border, and needs no fit while refused, until
-    // one side has grown, nor another entry while one with a higher key waits for it
+    // one side has grown, nor another entry while one with a higher key waits for it, nor its
+    // key's eigenvalue bound again while neither side has grown
     PairStates known(pairs.size());
 
     // merge cheapest first, re-keying stale entries
@@ -807,24 +812,35 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
           (seen->key != kRefused || seen->versions == versions(lo_id, hi_id))) {
         continue;
       }
-      auto refuse = [&] { known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), kRefused}); };
-      auto requeue = [&](double key) {
+      auto refuse = [&] {
+        known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), kRefused, 0.0});
+        ++st.refusals;
+      };
+      // (lambda: the key's eigenvalue bound of the pair as it is now)
+      auto requeue = [&](double key, double lambda) {
         queue.push(key_of({key, std::min(order_a, order_b), std::max(order_a, order_b)}));
-        known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), key});
+        known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), key, lambda});
       };
       Cluster& A = clusters[size_t(lo_id)];
       Cluster& B = clusters[size_t(hi_id)];
 
       // a stale key is re-keyed with a cheap lower bound of the cost while that exceeds the
-      // queue's top; the full plane fit waits until the entry is really next
+      // queue's top; the full plane fit waits until the entry is really next. A pair re-keyed
+      // or fitted since either side last grew is not stale: its bound is the one kept (the
+      // same moments give the same bound, at or below this entry's key, which is at or above
+      // the one kept), and it goes on to the fit (12k of the YCB mug's 17.9k fits)
       const Moments M = merged(A, B);
       double lambda_lb = 0;
       if (!queue.empty()) {
-        lambda_lb = key_eigenvalue(M);
-        const double lb = cost_of(M, lambda_lb, inv_t2);
-        if (lb > e.cost && lb > top_cost()) {
-          requeue(lb);
-          continue;
+        if (seen && seen->key != kRefused && seen->versions == versions(lo_id, hi_id)) {
+          lambda_lb = seen->lambda;
+        } else {
+          lambda_lb = key_eigenvalue(M);
+          const double lb = cost_of(M, lambda_lb, inv_t2);
+          if (lb > e.cost && lb > top_cost()) {
+            requeue(lb, lambda_lb);
+            continue;
+          }
         }
       }
       // (Newton goes on from the bound to the eigenvalue)
@@ -833,7 +849,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
       // (every other entry's true cost is at least its key, so this one is still the cheapest)
       if (m.cost > e.cost && !queue.empty() && m.cost > top_cost()) {
-        requeue(m.cost);
+        requeue(m.cost, lambda_lb);
         continue;
       }
 
@@ -982,6 +998,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     out.exact_checks += s.exact_checks;
     out.queue_pops += s.queue_pops;
     out.fits += s.fits;
+    out.refusals += s.refusals;
   }
 
   // number the clusters by their lowest face

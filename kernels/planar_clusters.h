@@ -27,6 +27,7 @@ struct PlanarClusters {
   int64_t exact_checks = 0;     ///< merge tests the O(1) bounds could not decide (member scans)
   int64_t queue_pops = 0;       ///< queue entries taken (merges, refusals, re-keys, dead entries)
   int64_t fits = 0;             ///< plane fits of candidate merges (a 3x3 eigen problem each)
+  int64_t refusals = 0;         ///< merges refused, after a fit, for breaking the bounds
 };
 
 /// Faces per part of the parallel clustering (see planar_clusters).

@@ -248,6 +248,37 @@ TEST(PlanarClusters, ABumpyPlaneInEightPartsIsOneCluster) {
   EXPECT_EQ(c.num_clusters, 1);
 }
 
+TEST(PlanarClusters, APlaneIsFittedOnlyToAPairThatIsNext) {
+  // a wavy sheet of 7,200 triangles, its heights jittered: clusters grow through thousands of
+  // merges and meet hundreds of refusals. The lazy queue fits a pair's plane only when the
+  // pair's key is the least and its clusters are as they were when that key was set (else it
+  // is re-keyed first, from its clusters as they are), so nearly every fit decides the pair: a
+  // merge or a refusal. A fit of a pair whose cluster has grown since its key was set would
+  // mostly find it dearer than the queue's next entry and send it back
+  const int n = 60;
+  Mesh m;
+  m.V.resize((n + 1) * (n + 1), 3);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> bump(-1e-4, 1e-4);
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double x = double(i) / n, y = double(j) / n;
+      m.V.row(i * (n + 1) + j) << x, y,
+          0.03 * std::sin(4 * std::numbers::pi * x) * std::cos(4 * std::numbers::pi * y) +
+              bump(rng);
+    }
+  }
+  m.F = test::grid_faces(n);
+  const PlanarClusters c = cluster(m);
+  const int64_t queue_merges = c.merges - c.coplanar_merges;
+  EXPECT_GT(queue_merges, 5000);
+  EXPECT_GT(c.refusals, 200);
+  // fits that sent their pair back to the queue
+  const int64_t sent_back = c.fits - queue_merges - c.refusals;
+  EXPECT_GE(sent_back, 0);
+  EXPECT_LT(sent_back, c.fits / 100);
+}
+
 TEST(PlanarClusters, TheAdjacencyBesideThePlanesGivesWhatTheCallsInTurnGive) {
   // eight parts and a mesh of one part, on two threads: the adjacency built beside the faces'
   // planes is face_adjacency's, and the clusters planar_clusters' with it
