@@ -46,8 +46,11 @@ class RadixQueue {
 
   /// Queue the keys of `keys` (any order); the queue must be empty.
   void assign(const std::vector<RadixKey>& keys) {
-    last_ = {};
     front_.clear();
+    // the least key as the reference, so that each key goes straight to the bucket of its
+    // highest digit apart from it (from zero, the keys of costs of one binade would all share a
+    // bucket, spread whole at the first pop)
+    last_ = keys.empty() ? RadixKey{} : *std::min_element(keys.begin(), keys.end());
     for (const RadixKey& k : keys) {
       put(k);
     }
