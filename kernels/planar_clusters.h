@@ -47,7 +47,9 @@ int planar_cluster_parts(int64_t num_faces);
 /// priority queue (a radix heap: keys only rise) keyed by a lower bound of the merged cluster's
 /// cost: area-weighted squared distance to its plane over thickness², plus its normal spread
 /// Σ A_f (1 - n·n_f) at the best normal; both only grow as clusters grow, so a stale entry is a
-/// lower bound and is re-keyed when it surfaces rather than re-pushed after every merge. A merge
+/// lower bound and is re-keyed when it surfaces rather than re-pushed after every merge (a memo
+/// keeps each re-keyed pair's key and eigenvalue bound with both clusters' versions, so that a
+/// pair met again before either side grows goes from that bound to its plane fit). A merge
 /// is refused when the merged slab exceeds `thickness` or a face strays from the fitted normal
 /// by more than `max_angle`. Both are decided in O(1) from per-cluster bounds (a slab interval
 /// with a radius, a cone of face normals) where they suffice, by a scan of the members where
