@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numbers>
 #include <random>
@@ -28,6 +29,24 @@ PlanarClusters cluster(const Mesh& m, const PlanarClusterOptions& o = {}) {
 PlanarClusters cluster_on_threads(const Mesh& m, size_t threads) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   return cluster(m);
+}
+
+// an n by n grid over the unit square, each vertex at height(x, y) plus a jitter of up to
+// 0.1 mm drawn from `seed`
+template <class Height>
+Mesh jittered_grid(int n, unsigned seed, Height height) {
+  Mesh m;
+  m.V.resize((n + 1) * (n + 1), 3);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> bump(-1e-4, 1e-4);
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double x = double(i) / n, y = double(j) / n;
+      m.V.row(i * (n + 1) + j) << x, y, height(x, y) + bump(rng);
+    }
+  }
+  m.F = test::grid_faces(n);
+  return m;
 }
 
 // the largest slab and face angle over all clusters, recomputed from the vertices: each
@@ -231,17 +250,7 @@ TEST(PlanarClusters, ABumpyPlaneInEightPartsIsOneCluster) {
   // a 1 m square of 72,200 triangles, its heights jittered by up to 0.1 mm (so nearly every
   // merge goes through the queues): one plane within every bound, so one cluster, if every
   // border of the eight parts is merged at its level
-  const int n = 190;
-  Mesh m;
-  m.V.resize((n + 1) * (n + 1), 3);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> bump(-1e-4, 1e-4);
-  for (int i = 0; i <= n; ++i) {
-    for (int j = 0; j <= n; ++j) {
-      m.V.row(i * (n + 1) + j) << double(i) / n, double(j) / n, bump(rng);
-    }
-  }
-  m.F = test::grid_faces(n);
+  const Mesh m = jittered_grid(190, 7, [](double, double) { return 0.0; });
   ASSERT_EQ(planar_cluster_parts(m.F.rows()), 8);
   const PlanarClusters c = cluster(m);
   EXPECT_LT(c.coplanar_merges, 100);
@@ -255,20 +264,9 @@ TEST(PlanarClusters, APlaneIsFittedOnlyToAPairThatIsNext) {
   // is re-keyed first, from its clusters as they are), so nearly every fit decides the pair: a
   // merge or a refusal. A fit of a pair whose cluster has grown since its key was set would
   // mostly find it dearer than the queue's next entry and send it back
-  const int n = 60;
-  Mesh m;
-  m.V.resize((n + 1) * (n + 1), 3);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> bump(-1e-4, 1e-4);
-  for (int i = 0; i <= n; ++i) {
-    for (int j = 0; j <= n; ++j) {
-      const double x = double(i) / n, y = double(j) / n;
-      m.V.row(i * (n + 1) + j) << x, y,
-          0.03 * std::sin(4 * std::numbers::pi * x) * std::cos(4 * std::numbers::pi * y) +
-              bump(rng);
-    }
-  }
-  m.F = test::grid_faces(n);
+  const Mesh m = jittered_grid(60, 11, [](double x, double y) {
+    return 0.03 * std::sin(4 * std::numbers::pi * x) * std::cos(4 * std::numbers::pi * y);
+  });
   const PlanarClusters c = cluster(m);
   const int64_t queue_merges = c.merges - c.coplanar_merges;
   EXPECT_GT(queue_merges, 5000);
