@@ -259,9 +259,9 @@ void set_plane(Cluster& X, const Fit& m, double lo, double hi, double radius, An
 }
 
 // what the merging knows of a cluster pair: both clusters' versions when it last looked, the
-// key the pair then went back into the queue at (infinity: refused), and the eigenvalue bound
-// its key was then worked out from (key_eigenvalue; 32 bytes a slot with the pair's key, two to
-// a cache line)
+// key the pair then went back into the queue at (infinity: refused), and the pair's eigenvalue
+// bound then (key_eigenvalue, where its plane fit starts; 32 bytes a slot with the pair's key,
+// two to a cache line)
 struct PairState {
   uint64_t versions = 0;
   double key = 0;
@@ -826,9 +826,10 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
 
       // a stale key is re-keyed with a cheap lower bound of the cost while that exceeds the
       // queue's top; the full plane fit waits until the entry is really next. A pair re-keyed
-      // or fitted since either side last grew is not stale: its bound is the one kept (the
-      // same moments give the same bound, at or below this entry's key, which is at or above
-      // the one kept), and it goes on to the fit (12k of the YCB mug's 17.9k fits)
+      // since either side last grew is not stale: the same moments give the bound kept, whose
+      // cost is at or below the key kept, which is at or below this entry's key (a lower entry
+      // was skipped above), so it goes on to the fit from that bound (12k of the YCB mug's
+      // 17.9k fits)
       const Moments M = merged(A, B);
       double lambda_lb = 0;
       if (!queue.empty()) {
