@@ -114,11 +114,16 @@ class RadixQueue {
     return 1 + size_t(digit) * kRadix + size_t(value);
   }
 
-  // fill the front from the lowest non-empty bucket when it is empty
+  // fill the front from the lowest non-empty bucket when it is empty (the test inline, at every
+  // top and pop; the refill, about one pop in seven on the YCB mug, out of line)
   void settle() {
-    if (!front_.empty()) {
-      return;
+    if (front_.empty()) {
+      refill();
     }
+  }
+
+  // fill the empty front from the lowest non-empty bucket
+  [[gnu::noinline]] void refill() {
     for (;;) {
       // the lowest non-empty bucket holds the least keys
       size_t i = 0;
