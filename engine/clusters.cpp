@@ -2,6 +2,7 @@
 #include "engine/clusters.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -41,14 +42,20 @@ int edge_convexity(const Eigen::Vector3d& p_f, const Eigen::Vector3d& n_i,
   return 0;
 }
 
-// boundary loops of one cluster: signed areas about its normal (outer loops positive)
+// boundary loops of one cluster: signed areas about its normal (outer loops positive). A loop
+// follows the cluster's border sides (sides of its faces whose edge has no other face of the
+// cluster) head to tail. Where the border passes a vertex more than once (a pinch: a hole
+// touching the rim, or another hole, at a corner), more than one border side leaves it: the
+// loop goes on along the one first met turning counterclockwise about the normal from the side
+// it came along, through the gap outside the cluster, so that each loop bounds one gap (one
+// hole, or the outside) and the loops do not depend on how the vertices are numbered
 std::vector<double> boundary_loop_areas(const Mesh& mesh, const FaceAdjacency& adj,
                                         const std::vector<int32_t>& face_cluster,
                                         const std::vector<int32_t>& faces,
                                         const Eigen::Vector3d& n) {
-  // half-edges of the cluster's faces whose edge has no other face in the cluster
-  std::unordered_multimap<int32_t, int32_t> from;  // start vertex -> end vertex
+  // the border sides, as (head, tail) vertices, in face order
   const int32_t id = face_cluster[size_t(faces[0])];
+  std::vector<std::array<int32_t, 2>> border;
   for (int32_t f : faces) {
     for (int k = 0; k < 3; ++k) {
       const int32_t e = adj.face_edges[size_t(3 * f + k)];
@@ -59,31 +66,84 @@ std::vector<double> boundary_loop_areas(const Mesh& mesh, const FaceAdjacency& a
         inner = inner || (g != f && face_cluster[size_t(g)] == id);
       }
       if (!inner) {
-        from.emplace(mesh.F(f, k), mesh.F(f, (k + 1) % 3));
+        border.push_back({mesh.F(f, k), mesh.F(f, (k + 1) % 3)});
       }
     }
   }
+  // their numbers by head vertex (those leaving a vertex together, in face order)
+  std::vector<int32_t> by_head(border.size());
+  std::iota(by_head.begin(), by_head.end(), 0);
+  std::sort(by_head.begin(), by_head.end(), [&](int32_t a, int32_t b) {
+    return border[size_t(a)][0] != border[size_t(b)][0]
+               ? border[size_t(a)][0] < border[size_t(b)][0]
+               : a < b;
+  });
+  // the border sides leaving vertex v, as a range of by_head
+  const auto leaving = [&](int32_t v) {
+    const auto first = std::partition_point(by_head.begin(), by_head.end(),
+                                            [&](int32_t b) { return border[size_t(b)][0] < v; });
+    auto last = first;
+    while (last != by_head.end() && border[size_t(*last)][0] == v) {
+      ++last;
+    }
+    return std::pair{first, last};
+  };
+  std::vector<uint8_t> used(border.size(), 0);
+  const auto position = [&](int32_t v) -> Eigen::Vector3d { return mesh.V.row(v).transpose(); };
 
-  // chain them into loops and measure each
-  std::vector<double> areas;
-  while (!from.empty()) {
-    auto it = from.begin();
-    const int32_t start = it->first;
-    int32_t v = it->second;
-    from.erase(it);
-    const Eigen::Vector3d p0 = mesh.V.row(start).transpose();
-    Eigen::Vector3d twice =
-        (mesh.V.row(start).transpose() - p0).cross(mesh.V.row(v).transpose() - p0);
-    int32_t prev = start;
-    while (v != start) {
-      auto next = from.find(v);
-      if (next == from.end()) {
-        break;  // an open chain (non-manifold junk): close it where it ends
+  // the border side after border side b on the loop from border side `start`: of the sides
+  // left leaving b's tail (and `start`, if it leaves there), the first turning counterclockwise
+  // from b reversed; -1 where that is `start` (the loop closes) or there is none (an open chain
+  // of non-manifold junk, closed where it ends)
+  const auto next = [&](int32_t b, int32_t start) -> int32_t {
+    const int32_t v = border[size_t(b)][1];
+    const Eigen::Vector3d back = position(border[size_t(b)][0]) - position(v);
+    int32_t best = -1;
+    double best_turn = 0;
+    const auto consider = [&](int32_t c) {
+      const Eigen::Vector3d out = position(border[size_t(c)][1]) - position(v);
+      // (the counterclockwise angle from back to out, in (0, 2 pi])
+      double turn = std::atan2(n.dot(back.cross(out)), back.dot(out));
+      if (turn <= 0) {
+        turn += 2 * M_PI;
       }
-      prev = v;
-      v = next->second;
-      from.erase(next);
-      twice += (mesh.V.row(prev).transpose() - p0).cross(mesh.V.row(v).transpose() - p0);
+      if (best < 0 || turn < best_turn) {
+        best = c;
+        best_turn = turn;
+      }
+    };
+    // (the sides to choose from; by their angles only where there are several)
+    const auto [first, last] = leaving(v);
+    const bool at_start = border[size_t(start)][0] == v;
+    const auto left = std::count_if(first, last, [&](int32_t c) { return !used[size_t(c)]; }) +
+                      (at_start ? 1 : 0);
+    for (auto it = first; it != last; ++it) {
+      const int32_t c = *it;
+      if (!used[size_t(c)]) {
+        if (left == 1) {
+          return c;
+        }
+        consider(c);
+      }
+    }
+    if (at_start && left > 1) {
+      consider(start);
+    }
+    return best == start ? -1 : best;
+  };
+
+  // chain them into loops and measure each: twice the signed area is the sum of the sides'
+  // cross products about the loop's first vertex
+  std::vector<double> areas;
+  for (int32_t start = 0; start < int32_t(border.size()); ++start) {
+    if (used[size_t(start)]) {
+      continue;
+    }
+    const Eigen::Vector3d p0 = position(border[size_t(start)][0]);
+    Eigen::Vector3d twice = Eigen::Vector3d::Zero();
+    for (int32_t b = start; b >= 0; b = next(b, start)) {
+      used[size_t(b)] = 1;
+      twice += (position(border[size_t(b)][0]) - p0).cross(position(border[size_t(b)][1]) - p0);
     }
     areas.push_back(0.5 * twice.dot(n));
   }

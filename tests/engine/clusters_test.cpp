@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <numeric>
+#include <random>
 
 #include "engine/datasets_path.h"
 #include "engine/model.h"
@@ -148,6 +151,58 @@ TEST(Clusters, PlateWithAHoleHasOneInnerBoundary) {
       cluster_of(m.mesh, c, [](const Eigen::Vector3d& p) { return p.x() == 0.15; });
   ASSERT_GE(side, 0);
   EXPECT_EQ(c.clusters[size_t(side)].holes, 0);
+}
+
+// a flat plate of n x n squares of 1 cm in z = 0, two triangles each, wound up, but for the
+// squares `gone` lists as (column, row); its vertices numbered in the order `perm` gives
+Mesh plate_without(int n, const std::vector<std::pair<int, int>>& gone,
+                   const std::vector<int32_t>& perm) {
+  Mesh m;
+  m.V.resize((n + 1) * (n + 1), 3);
+  const auto vertex = [&](int i, int j) { return perm[size_t(j * (n + 1) + i)]; };
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      m.V.row(vertex(i, j)) = Eigen::RowVector3d(0.01 * i, 0.01 * j, 0);
+    }
+  }
+  std::vector<Eigen::RowVector3i> faces;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      if (std::find(gone.begin(), gone.end(), std::pair{i, j}) == gone.end()) {
+        faces.emplace_back(vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1));
+        faces.emplace_back(vertex(i, j), vertex(i + 1, j + 1), vertex(i, j + 1));
+      }
+    }
+  }
+  m.F.resize(Eigen::Index(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) {
+    m.F.row(Eigen::Index(f)) = faces[f];
+    m.face_source.push_back(int64_t(f));
+  }
+  m.face_part.assign(faces.size(), 0);
+  m.part_names = {"plate"};
+  m.file_faces = int64_t(faces.size());
+  return m;
+}
+
+TEST(Clusters, HolesPinchedAtAVertexCountWhateverTheVertexNumbers) {
+  // a hole touching a notch in the border at one corner, and two holes touching each other at
+  // one corner: each hole a loop of its own, however the vertices are numbered (the loops meet
+  // at the pinch, where a walk along the border has two ways on)
+  const int n = 5;
+  const std::vector<std::pair<int, int>> notched = {{0, 0}, {1, 1}};
+  const std::vector<std::pair<int, int>> twin_holes = {{1, 1}, {2, 2}};
+  std::vector<int32_t> perm(size_t((n + 1) * (n + 1)));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::mt19937 random(7);
+  for (int trial = 0; trial < 24; ++trial) {
+    for (const auto& [gone, holes] : {std::pair{notched, 1}, std::pair{twin_holes, 2}}) {
+      const ClusteredModel c = cluster_model(plate_without(n, gone, perm));
+      ASSERT_EQ(c.clusters.size(), 1u);
+      EXPECT_EQ(c.clusters[0].holes, holes) << "trial " << trial;
+    }
+    std::shuffle(perm.begin(), perm.end(), random);
+  }
 }
 
 TEST(Clusters, SameClustersEveryRun) {
