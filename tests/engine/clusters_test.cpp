@@ -205,6 +205,40 @@ TEST(Clusters, HolesPinchedAtAVertexCountWhateverTheVertexNumbers) {
   }
 }
 
+TEST(Clusters, RealModelGivesTheSameClustersAndHolesWhateverTheVertexNumbers) {
+  const auto root = shared_datasets();
+  if (!root) {
+    GTEST_SKIP() << "shared datasets folder not found (set PLINTH_DATASETS)";
+  }
+  // PSB fish7's clusters pinch at vertices in several places (a random numbering changed the
+  // holes of 8 of its clusters when the loops were chained by a hash of the vertices): its
+  // vertices numbered at random must give the same clusters and holes
+  LoadOptions o;
+  o.longest_side = 0.3;
+  const Model m = load_model((*root / "psb/fish7.off").string(), o);
+  Mesh renumbered = m.mesh;
+  std::vector<int32_t> perm(size_t(m.mesh.V.rows()));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937(11));
+  for (Eigen::Index v = 0; v < m.mesh.V.rows(); ++v) {
+    renumbered.V.row(perm[size_t(v)]) = m.mesh.V.row(v);
+  }
+  for (Eigen::Index f = 0; f < m.mesh.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      renumbered.F(f, k) = perm[size_t(m.mesh.F(f, k))];
+    }
+  }
+  const ClusteredModel a = cluster_model(m.mesh);
+  const ClusteredModel b = cluster_model(renumbered);
+  ASSERT_EQ(a.face_cluster, b.face_cluster);
+  int holes = 0;
+  for (size_t c = 0; c < a.clusters.size(); ++c) {
+    EXPECT_EQ(a.clusters[c].holes, b.clusters[c].holes) << "cluster " << c;
+    holes += a.clusters[c].holes;
+  }
+  EXPECT_GT(holes, 0);
+}
+
 TEST(Clusters, SameClustersEveryRun) {
   const Model m = load_model("gen:mug:segments=64");
   const ClusteredModel a = cluster_model(m.mesh);
