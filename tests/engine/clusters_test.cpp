@@ -154,12 +154,11 @@ TEST(Clusters, PlateWithAHoleHasOneInnerBoundary) {
 }
 
 // a flat plate of n x n squares of 1 cm in z = 0, two triangles each, wound up, but for the
-// squares `gone` lists as (column, row); its vertices numbered in the order `perm` gives
-Mesh plate_without(int n, const std::vector<std::pair<int, int>>& gone,
-                   const std::vector<int32_t>& perm) {
+// squares `gone` lists as (column, row)
+Mesh plate_without(int n, const std::vector<std::pair<int, int>>& gone) {
   Mesh m;
   m.V.resize((n + 1) * (n + 1), 3);
-  const auto vertex = [&](int i, int j) { return perm[size_t(j * (n + 1) + i)]; };
+  const auto vertex = [&](int i, int j) { return j * (n + 1) + i; };
   for (int j = 0; j <= n; ++j) {
     for (int i = 0; i <= n; ++i) {
       m.V.row(vertex(i, j)) = Eigen::RowVector3d(0.01 * i, 0.01 * j, 0);
@@ -185,6 +184,20 @@ Mesh plate_without(int n, const std::vector<std::pair<int, int>>& gone,
   return m;
 }
 
+// mesh with vertex v numbered perm[v] instead (the same positions and faces)
+Mesh renumbered(const Mesh& mesh, const std::vector<int32_t>& perm) {
+  Mesh out = mesh;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    out.V.row(perm[size_t(v)]) = mesh.V.row(v);
+  }
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      out.F(f, k) = perm[size_t(mesh.F(f, k))];
+    }
+  }
+  return out;
+}
+
 TEST(Clusters, HolesPinchedAtAVertexCountWhateverTheVertexNumbers) {
   // a hole touching a notch in the border at one corner, and two holes touching each other at
   // one corner: each hole a loop of its own, however the vertices are numbered (the loops meet
@@ -197,7 +210,7 @@ TEST(Clusters, HolesPinchedAtAVertexCountWhateverTheVertexNumbers) {
   std::mt19937 random(7);
   for (int trial = 0; trial < 24; ++trial) {
     for (const auto& [gone, holes] : {std::pair{notched, 1}, std::pair{twin_holes, 2}}) {
-      const ClusteredModel c = cluster_model(plate_without(n, gone, perm));
+      const ClusteredModel c = cluster_model(renumbered(plate_without(n, gone), perm));
       ASSERT_EQ(c.clusters.size(), 1u);
       EXPECT_EQ(c.clusters[0].holes, holes) << "trial " << trial;
     }
@@ -216,20 +229,11 @@ TEST(Clusters, RealModelGivesTheSameClustersAndHolesWhateverTheVertexNumbers) {
   LoadOptions o;
   o.longest_side = 0.3;
   const Model m = load_model((*root / "psb/fish7.off").string(), o);
-  Mesh renumbered = m.mesh;
   std::vector<int32_t> perm(size_t(m.mesh.V.rows()));
   std::iota(perm.begin(), perm.end(), 0);
   std::shuffle(perm.begin(), perm.end(), std::mt19937(11));
-  for (Eigen::Index v = 0; v < m.mesh.V.rows(); ++v) {
-    renumbered.V.row(perm[size_t(v)]) = m.mesh.V.row(v);
-  }
-  for (Eigen::Index f = 0; f < m.mesh.F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      renumbered.F(f, k) = perm[size_t(m.mesh.F(f, k))];
-    }
-  }
   const ClusteredModel a = cluster_model(m.mesh);
-  const ClusteredModel b = cluster_model(renumbered);
+  const ClusteredModel b = cluster_model(renumbered(m.mesh, perm));
   ASSERT_EQ(a.face_cluster, b.face_cluster);
   int holes = 0;
   for (size_t c = 0; c < a.clusters.size(); ++c) {
