@@ -483,8 +483,6 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // faces shared a third of the lines)
   const std::unique_ptr<int32_t[]> member_next =
       std::make_unique_for_overwrite<int32_t[]>(static_cast<size_t>(nf));
-  // the coplanar patches, as lists of faces in face order (made below)
-  std::vector<int32_t> patch_next(static_cast<size_t>(nf), -1);
   // face f as a cluster of its own, in slot n
   auto init_face = [&](int32_t f, int32_t n) {
     Cluster& c = clusters[size_t(n)];
@@ -572,27 +570,13 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
   });
 
-  // each coplanar patch as one cluster: its members listed in face order, its moments summed,
-  // its bounds measured exactly; a patch that (by creeping along many faces) breaks the bounds
-  // stays as single faces
-  std::vector<int32_t> patch_size(size_t(nf), 0);
-  std::vector<int32_t> patch_tail(
-      static_cast<size_t>(nf));  // (set for roots: a root is its lowest face)
-  for (int32_t f = 0; f < nf; ++f) {
-    const int32_t r = flat.find(f);
-    ++patch_size[size_t(r)];
-    if (r != f) {
-      patch_next[size_t(patch_tail[size_t(r)])] = f;
-    }
-    patch_tail[size_t(r)] = f;
-  }
   // the parts (planar_faces): a coplanar patch lies in the part of its lowest face (only the
   // faces under a root are written: a root's entry is read by other threads meanwhile)
   const int num_parts = planar_cluster_parts(nf);
   std::vector<int32_t>& part = faces.part;
   parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
-      const int32_t r = flat.root(f);
+      const int32_t r = flat.concurrent_find(f);
       if (r != f) {
         part[size_t(f)] = part[size_t(r)];
       }
@@ -616,67 +600,73 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   }
 
   std::atomic<int64_t> patch_merges{0};
-  // the patch rooted at face r (in slot n) as one cluster, or (when it breaks the bounds) its
-  // faces as their own; the merges that makes
-  const auto init_patch = [&](int32_t r, int32_t n) -> int64_t {
-    Cluster& P = clusters[size_t(n)];
-    // the patch's moments, summed in face order, and its members listed by slot in that order
-    double area = 0;
-    Eigen::Vector3d m1 = Eigen::Vector3d::Zero(), ns = Eigen::Vector3d::Zero();
-    Sym3 m2{0, 0, 0, 0, 0, 0};
-    for (int32_t f = r; f >= 0; f = patch_next[size_t(f)]) {
-      const int32_t g = patch_next[size_t(f)];
-      member_next[size_t(slot_of_face[size_t(f)])] = g >= 0 ? slot_of_face[size_t(g)] : -1;
+  // the records of part p: each face as a cluster of its own, then each coplanar patch of the
+  // part as one cluster, its members listed in face order, its moments summed in that order, its
+  // bounds measured exactly (a patch that, by creeping along many faces, breaks the bounds stays
+  // as single faces). A patch lies in its root's part, so the part's thread makes it whole
+  const auto part_records = [&](int p) {
+    const int32_t n0 = int32_t(part_offsets[size_t(p)]);
+    const int32_t n1 = int32_t(part_offsets[size_t(p) + 1]);
+    // every root (a face of its own, or a patch's lowest face) as a cluster of its own, in
+    // chunks that a thread with nothing else to do may take
+    parallel_for_ranges(n0, n1, int32_t(1024), [&](const IndexRange<int32_t>& range) {
+      for (int32_t n = range.begin(); n < range.end(); ++n) {
+        const int32_t f = face_of_slot[size_t(n)];
+        if (flat.root(f) == f) {
+          init_face(f, n);
+        }
+      }
+    });
+    // every other face into its patch's root, in face order (the slots' order within a part);
+    // the patches, by their roots' slots, as each meets its first other face
+    std::vector<int32_t> patches;
+    int64_t merges = 0;
+    for (int32_t n = n0; n < n1; ++n) {
+      const int32_t f = face_of_slot[size_t(n)];
+      const int32_t r = flat.root(f);
+      if (r == f) {
+        continue;
+      }
+      const int32_t m = slot_of_face[size_t(r)];
+      Cluster& P = clusters[size_t(m)];
+      if (P.tail == m) {
+        patches.push_back(m);
+      }
       double f_area;
       Eigen::Vector3d f_m1, f_ns;
       Sym3 f_m2;
       face_moments(f, f_area, f_m1, f_m2, f_ns);
-      area += f_area;
-      m1 += f_m1;
-      m2 += f_m2;
-      ns += f_ns;
+      P.area += f_area;
+      P.m1 += f_m1;
+      P.m2 += f_m2;
+      P.ns += f_ns;
+      member_next[size_t(P.tail)] = n;
+      member_next[size_t(n)] = -1;
+      P.tail = n;
+      sets.attach(n, m);
+      ++merges;
     }
-    const Fit m = fit(moments_of(area, m1, m2, ns), 0.0, inv_t2);
-    // its exact slab, radius and largest face angle about the fitted plane
-    double lo = 0, hi = 0, radius2 = 0, min_cos = 1;
-    if (!scan(n, m.normal, m.centroid, lo, hi, radius2, min_cos)) {
-      // a patch that crept past the bounds along many faces: every face its own cluster
-      for (int32_t f = r; f >= 0; f = patch_next[size_t(f)]) {
-        init_face(f, slot_of_face[size_t(f)]);
+    // each patch's fitted plane and its exact slab, radius and largest face angle about it
+    for (const int32_t m : patches) {
+      Cluster& P = clusters[size_t(m)];
+      const Fit fitted = fit(moments_of(P.area, P.m1, P.m2, P.ns), 0.0, inv_t2);
+      double lo = 0, hi = 0, radius2 = 0, min_cos = 1;
+      if (scan(m, fitted.normal, fitted.centroid, lo, hi, radius2, min_cos)) {
+        set_plane(P, fitted, lo, hi, std::sqrt(radius2),
+                  {min_cos, std::sqrt(std::max(0.0, 1 - min_cos * min_cos))});
+        P.has_normals = true;
+        continue;
       }
-      return 0;
+      // a patch past the bounds: every face its own cluster again
+      for (int32_t n = m; n >= 0;) {
+        const int32_t next = member_next[size_t(n)];
+        init_face(face_of_slot[size_t(n)], n);
+        sets.attach(n, n);
+        n = next;
+        merges -= n >= 0 ? 1 : 0;
+      }
     }
-    P.area = area;
-    P.m1 = m1;
-    P.m2 = m2;
-    P.ns = ns;
-    set_plane(P, m, lo, hi, std::sqrt(radius2),
-              {min_cos, std::sqrt(std::max(0.0, 1 - min_cos * min_cos))});
-    P.has_normals = true;
-    P.head = n;
-    P.tail = slot_of_face[size_t(patch_tail[size_t(r)])];
-    for (int32_t f = patch_next[size_t(r)]; f >= 0; f = patch_next[size_t(f)]) {
-      sets.attach(slot_of_face[size_t(f)], n);
-    }
-    return patch_size[size_t(r)] - 1;
-  };
-  // every face of part p as a cluster of its own or as its patch's root, in one pass over its
-  // slots (a patch's other faces: their root's, in the same part)
-  const auto part_records = [&](int p) {
-    parallel_for_ranges(int32_t(part_offsets[size_t(p)]), int32_t(part_offsets[size_t(p) + 1]),
-                        int32_t(1024), [&](const IndexRange<int32_t>& range) {
-                          // (the patches' merges counted here, added to the shared count once)
-                          int64_t merges = 0;
-                          for (int32_t n = range.begin(); n < range.end(); ++n) {
-                            const int32_t f = face_of_slot[size_t(n)];
-                            if (patch_size[size_t(f)] == 1) {
-                              init_face(f, n);
-                            } else if (patch_size[size_t(f)] > 1) {
-                              merges += init_patch(f, n);
-                            }
-                          }
-                          patch_merges += merges;
-                        });
+    patch_merges += merges;
   };
 
   // each dual-graph edge once, within its part or across a border. The parts are the leaves of
