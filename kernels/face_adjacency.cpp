@@ -2,9 +2,14 @@
 #include "kernels/face_adjacency.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <memory>
+#include <mutex>
+#include <numeric>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "kernels/parallel_for.h"
 
@@ -26,37 +31,38 @@ struct SideEdge {
   int32_t side, edge, other;
 };
 
-// the edges of a range of vertices, numbered from 0 within the range
+// the edges of a run of vertices, numbered from 0 within the run
 struct EdgeRun {
   std::vector<std::array<int32_t, 2>> edge_vertices;
   std::vector<int32_t> edge_faces;
   std::vector<int64_t> edge_face_offsets;  // one past each edge's faces, from the run's start
   // the face sides given an edge, where the run's edges are not yet the global ones, by the
-  // block of faces they lie in (the sides are then set block by block, once the runs are laid
-  // end to end)
+  // block of faces they lie in (set block by block once the runs are laid end to end)
   std::vector<std::vector<SideEdge>> sides;
+
+  // room for the edges of n sides: each side is of one edge and one edge face at most
+  void reserve(int64_t n) {
+    edge_vertices.reserve(size_t(n) / 2 + 64);
+    edge_faces.reserve(size_t(n) + 64);
+    edge_face_offsets.reserve(size_t(n) / 2 + 64);
+  }
 };
 
-// The edges (a, b), b > a, of the vertices a in [v0, v1), in (a, b) order, into run, and the
-// edge and other face of each face side: into face_edges and side_other where the run is the
-// only one (its numbers are then the global ones), else into run.sides, by blocks of
-// `block_sides` sides (no room kept ahead: a run's sides mostly fall in a few blocks). SV lists the
-// sides 3 f + k that each vertex owns (the sides (F(f, k), F(f, k + 1)) whose lower vertex it is),
-// ascending: each as its other vertex b and its place, b << 32 | 3 f + k, sorted by insertion (a
-// vertex has few), then grouped into edges; the faces of an edge come out ascending, a face that
-// repeats a vertex (two sides on one edge) once.
-void walk_vertices(const cs_di& SV, const MatX3i& F, int64_t v0, int64_t v1, bool only_run,
+// The edges (a, b), b > a, of the vertices a in [v0, v1), in (a, b) order, appended to run, and
+// the edge and other face of each face side: into face_edges and side_other where the run is the
+// first (its numbers are then the global ones), else into run.sides, by blocks of `block_sides`
+// sides (no room kept ahead: a run's sides mostly fall in a few blocks). SV lists the sides 3 f + k
+// that each vertex owns (the sides (F(f, k), F(f, k + 1)) whose lower vertex it is), ascending:
+// each as its other vertex b and its place, b << 32 | 3 f + k, sorted by insertion (a vertex has
+// few), then grouped into edges; the faces of an edge come out ascending, a face that repeats a
+// vertex (two sides on one edge) once.
+void walk_vertices(const cs_di& SV, const MatX3i& F, int64_t v0, int64_t v1, bool first_run,
                    int64_t block_sides, EdgeRun& run, std::vector<int32_t>& face_edges,
                    std::vector<int32_t>& side_other) {
   const int64_t nnz = SV.p[SV.n];
-  // room for the run's edges: each side is of one edge and one edge face at most
-  const size_t entries = size_t(SV.p[v1] - SV.p[v0]);
-  run.edge_vertices.reserve(entries / 2 + 64);
-  run.edge_faces.reserve(entries + 64);
-  run.edge_face_offsets.reserve(entries / 2 + 64);
   // side s is of edge e, across which lies face g (or -1)
   const auto set_side = [&](int32_t s, int32_t e, int32_t g) {
-    if (only_run) {
+    if (first_run) {
       face_edges[size_t(s)] = e;
       side_other[size_t(s)] = g;
     } else {
@@ -187,65 +193,150 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   column_starts = {};
   owner = {};
 
-  // The edges, walked in vertex runs (at once where the pool has threads; one run on one
-  // thread), each run numbering its own edges; the runs' edges are then laid end to end, and
-  // the face sides then set to their global numbers one block of faces at a time, each block
-  // by one thread (the sides of a face lie in different runs, and runs setting them at once
-  // would share the cache lines). The edges come out the same for any number of runs, in (first
-  // vertex, second vertex) order. Each face side also gets the other face of its edge where the
-  // edge is of two faces, so that the dual graph is read off the sides (most faces) without
-  // looking the edges up
+  // The edges, walked in runs of vertices. One thread walks all the vertices in one run. Where
+  // the pool has threads, the first run starts at vertex 0 and walks a block of vertices at a
+  // time; a thread with nothing else to do takes the upper half (by sides) of the vertices the
+  // largest run has left, as a run of its own, and so on until none has many left: the runs
+  // follow the threads as they come free (on two threads the other one is first busy with the
+  // faces' planes), not a split fixed in advance. Each run numbers its own edges; the runs' edges
+  // are then laid end to end by their first vertices. The first run sets its face sides in
+  // place (its numbers are the global ones); the others keep theirs by blocks of faces, set one
+  // block at a time, each block by one thread, once the runs are laid end to end (set in place
+  // at once, the sides of the runs would share cache lines, which the threads then take from
+  // each other: on two vCPUs without a shared cache, 1.3x slower on the kitchen). The edges
+  // come out the same however the runs fell, in (first vertex, second vertex) order. Each face
+  // side also gets the other face of its edge where the edge is of two faces, so that the dual
+  // graph is read off the sides (most faces) without looking the edges up
   const int64_t nnz = SV->p[num_vertices];
-  const int64_t kEntriesPerRun = 8192;
-  const int64_t num_runs =
-      parallel_threads() > 1 ? std::clamp<int64_t>(nnz / kEntriesPerRun, 1, 64) : 1;
+  // (the fewest sides a run is split off with)
+  constexpr int64_t kMinRunSides = 4096;
   // the blocks: up to 64 ranges of faces, of at least kFacesPerRange faces (but the last) and a
   // multiple of 16 (whole cache lines of face_edges); the dual graph's pass below goes in ranges
   // of that many faces too
   constexpr int64_t kFacesPerRange = 2048;
-  const int64_t num_blocks = num_runs == 1 ? 1 : std::clamp<int64_t>(nf / kFacesPerRange, 1, 64);
+  const int64_t num_blocks = std::clamp<int64_t>(nf / kFacesPerRange, 1, 64);
   const int64_t faces_per_block = ((nf + num_blocks - 1) / num_blocks + 15) / 16 * 16;
   std::vector<int32_t> side_other(static_cast<size_t>(ns), -1);
-  // run r: the vertices from first[r], splitting the sides about evenly
-  std::vector<int64_t> first(size_t(num_runs) + 1, num_vertices);
-  for (int64_t r = 0; r < num_runs; ++r) {
-    first[size_t(r)] = std::lower_bound(SV->p, SV->p + num_vertices, nnz * r / num_runs) - SV->p;
+  // a run: its first vertex, and (packed) the next vertex it walks and the vertex it stops at
+  struct Run {
+    int64_t first = 0;
+    std::atomic<uint64_t> next_stop{0};
+    EdgeRun edges;
+  };
+  const auto pack = [](int64_t next, int64_t stop) {
+    return uint64_t(next) | (uint64_t(stop) << 32);
+  };
+  constexpr int kMaxRuns = 64;
+  std::unique_ptr<Run[]> runs = std::make_unique<Run[]>(kMaxRuns);
+  int num_runs = 1;
+  runs[0].next_stop.store(pack(0, num_vertices));
+  runs[0].edges.reserve(nnz);
+  // walk run r a block of vertices at a time, to wherever its stop is when it gets there
+  constexpr int64_t kBlockVertices = 256;
+  const auto walk_run = [&](Run& run) {
+    uint64_t state = run.next_stop.load();
+    for (;;) {
+      const int64_t next = int64_t(uint32_t(state)), stop = int64_t(state >> 32);
+      if (next >= stop) {
+        return;
+      }
+      const int64_t end = std::min(stop, next + kBlockVertices);
+      if (run.next_stop.compare_exchange_weak(state, pack(end, stop))) {
+        walk_vertices(*SV, F, next, end, run.first == 0, 3 * faces_per_block, run.edges,
+                      adj.face_edges, side_other);
+        state = run.next_stop.load();
+      }
+    }
+  };
+  if (parallel_threads() == 1 || nnz < 2 * kMinRunSides) {
+    walk_run(runs[0]);
+  } else {
+    std::mutex take_mutex;
+    // a new run: the upper half of the vertices the largest run has left, or -1 when no run has
+    // 2 kMinRunSides sides left (or the runs are kMaxRuns)
+    const auto take = [&]() -> int {
+      const std::lock_guard<std::mutex> lock(take_mutex);
+      while (num_runs < kMaxRuns) {
+        int largest = -1;
+        uint64_t largest_state = 0;
+        int64_t largest_sides = 2 * kMinRunSides - 1;
+        for (int r = 0; r < num_runs; ++r) {
+          const uint64_t state = runs[size_t(r)].next_stop.load();
+          const int64_t sides = SV->p[state >> 32] - SV->p[uint32_t(state)];
+          if (sides > largest_sides) {
+            largest = r;
+            largest_state = state;
+            largest_sides = sides;
+          }
+        }
+        if (largest < 0) {
+          return -1;
+        }
+        const int64_t next = int64_t(uint32_t(largest_state)), stop = int64_t(largest_state >> 32);
+        const int64_t middle =
+            std::lower_bound(SV->p + next, SV->p + stop, (SV->p[next] + SV->p[stop]) / 2) - SV->p;
+        // (the run may have walked on meanwhile: then look again)
+        if (middle > next && middle < stop &&
+            runs[size_t(largest)].next_stop.compare_exchange_strong(largest_state,
+                                                                    pack(next, middle))) {
+          Run& run = runs[size_t(num_runs)];
+          run.first = middle;
+          run.next_stop.store(pack(middle, stop));
+          run.edges.reserve(SV->p[stop] - SV->p[middle]);
+          run.edges.sides.resize(size_t(num_blocks));
+          return num_runs++;
+        }
+      }
+      return -1;
+    };
+    // each thread: the first run (one of them), then runs taken while there are
+    parallel_for(0, int(parallel_threads()), [&](int t) {
+      if (t == 0) {
+        walk_run(runs[0]);
+      }
+      for (int r = take(); r >= 0; r = take()) {
+        walk_run(runs[size_t(r)]);
+      }
+    });
   }
-  std::vector<EdgeRun> runs(static_cast<size_t>(num_runs));
-  parallel_for(int64_t(0), num_runs, [&](int64_t r) {
-    runs[size_t(r)].sides.resize(num_runs == 1 ? 0 : size_t(num_blocks));
-    walk_vertices(*SV, F, first[size_t(r)], first[size_t(r) + 1], num_runs == 1,
-                  3 * faces_per_block, runs[size_t(r)], adj.face_edges, side_other);
-  });
+  // the runs by their first vertices, and where each one's edges and edge faces start
+  std::vector<int> by_first(static_cast<size_t>(num_runs));
+  std::iota(by_first.begin(), by_first.end(), 0);
+  std::sort(by_first.begin(), by_first.end(),
+            [&](int a, int b) { return runs[size_t(a)].first < runs[size_t(b)].first; });
+  std::vector<int64_t> edge_start(size_t(num_runs) + 1, 0), face_start(size_t(num_runs) + 1, 0);
+  for (size_t k = 0; k < size_t(num_runs); ++k) {
+    const EdgeRun& run = runs[size_t(by_first[k])].edges;
+    edge_start[k + 1] = edge_start[k] + int64_t(run.edge_vertices.size());
+    face_start[k + 1] = face_start[k] + int64_t(run.edge_faces.size());
+  }
   SV.reset();
 
-  // the runs end to end: where each run's edges and edge faces start
-  std::vector<int64_t> edge_start(size_t(num_runs) + 1, 0), face_start(size_t(num_runs) + 1, 0);
-  for (size_t r = 0; r < size_t(num_runs); ++r) {
-    edge_start[r + 1] = edge_start[r] + int64_t(runs[r].edge_vertices.size());
-    face_start[r + 1] = face_start[r] + int64_t(runs[r].edge_faces.size());
-  }
   if (num_runs == 1) {
     // (one run: its arrays are the adjacency's, and its numbers already global)
-    adj.edge_vertices = std::move(runs[0].edge_vertices);
-    adj.edge_faces = std::move(runs[0].edge_faces);
-    adj.edge_face_offsets.reserve(runs[0].edge_face_offsets.size() + 1);
+    EdgeRun& run = runs[0].edges;
+    adj.edge_vertices = std::move(run.edge_vertices);
+    adj.edge_faces = std::move(run.edge_faces);
+    adj.edge_face_offsets.reserve(run.edge_face_offsets.size() + 1);
     adj.edge_face_offsets.push_back(0);
-    adj.edge_face_offsets.insert(adj.edge_face_offsets.end(), runs[0].edge_face_offsets.begin(),
-                                 runs[0].edge_face_offsets.end());
+    adj.edge_face_offsets.insert(adj.edge_face_offsets.end(), run.edge_face_offsets.begin(),
+                                 run.edge_face_offsets.end());
   } else {
     adj.edge_vertices.resize(size_t(edge_start.back()));
     adj.edge_faces.resize(size_t(face_start.back()));
     adj.edge_face_offsets.resize(size_t(edge_start.back()) + 1);
     adj.edge_face_offsets[0] = 0;
-    parallel_for(int64_t(0), num_runs, [&](int64_t r) {
-      EdgeRun& run = runs[size_t(r)];
-      const int64_t e0 = edge_start[size_t(r)], q0 = face_start[size_t(r)];
+    parallel_for(int64_t(0), int64_t(num_runs), [&](int64_t k) {
+      EdgeRun& run = runs[size_t(by_first[size_t(k)])].edges;
+      const int64_t e0 = edge_start[size_t(k)], q0 = face_start[size_t(k)];
       std::copy(run.edge_vertices.begin(), run.edge_vertices.end(), adj.edge_vertices.begin() + e0);
       std::copy(run.edge_faces.begin(), run.edge_faces.end(), adj.edge_faces.begin() + q0);
       for (size_t e = 0; e < run.edge_face_offsets.size(); ++e) {
         adj.edge_face_offsets[size_t(e0) + e + 1] = q0 + run.edge_face_offsets[e];
       }
+      run.edge_vertices = {};
+      run.edge_faces = {};
+      run.edge_face_offsets = {};
     });
   }
 
@@ -279,11 +370,11 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   if (num_runs == 1) {
     count_neighbors(0, nf);
   } else {
-    // each block's sides from every run, then its faces' neighbour counts
+    // each block's sides from the later runs, then its faces' neighbour counts
     parallel_for(int64_t(0), num_blocks, [&](int64_t b) {
-      for (size_t r = 0; r < size_t(num_runs); ++r) {
-        const int32_t e0 = int32_t(edge_start[r]);
-        for (const SideEdge& x : runs[r].sides[size_t(b)]) {
+      for (size_t k = 1; k < size_t(num_runs); ++k) {
+        const int32_t e0 = int32_t(edge_start[k]);
+        for (const SideEdge& x : runs[size_t(by_first[k])].edges.sides[size_t(b)]) {
           adj.face_edges[size_t(x.side)] = x.edge + e0;
           side_other[size_t(x.side)] = x.other;
         }
@@ -291,7 +382,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
       count_neighbors(std::min(nf, b * faces_per_block), std::min(nf, (b + 1) * faces_per_block));
     });
   }
-  runs.clear();
+  runs.reset();
   for (int64_t f = 0; f < nf; ++f) {
     adj.neighbor_offsets[size_t(f + 1)] += adj.neighbor_offsets[size_t(f)];
   }

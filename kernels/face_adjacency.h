@@ -39,8 +39,10 @@ struct FaceAdjacency {
 /// so that the dual graph reads most faces' neighbours off their sides. This costs O(F log d) for
 /// vertex degree d, and avoids the sparse product F·Fᵀ. (Walking the transpose of the face-vertex
 /// incidence Fᵀ instead, as before, met each side from both of its vertices, keeping it at one: 28%
-/// slower on the YCB mug.) The vertices are walked in runs, and the dual graph built face by face,
-/// on the parallel pool; the arrays are the same for any number of threads.
+/// slower on the YCB mug.) On the parallel pool the vertices are walked in runs that threads split
+/// off one another as they come free (a thread takes the upper half of what the largest run has
+/// left), and the dual graph is built face by face; the arrays are the same for any number of
+/// threads and however the runs fell.
 ///
 /// F: #F by 3 vertex indices in [0, num_vertices), fewer than 2^29 faces and 2^31 - 1 vertices
 /// (else std::invalid_argument: face sides, edges and vertices are numbered in 32-bit integers).

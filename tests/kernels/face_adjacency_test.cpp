@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <map>
+#include <numeric>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -191,6 +193,37 @@ TEST(FaceAdjacency, MatchesAnEdgeMapOnALargeGridForAnyThreadCount) {
   tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   const FaceAdjacency one = face_adjacency(F, last + 1);
   expect_same_arrays(one, two);
+}
+
+TEST(FaceAdjacency, RunsTakenByEightThreadsGiveTheArraysOfOne) {
+  // a grid of 80,000 faces with its vertices numbered at random (so a run's face sides lie all
+  // over the arrays), walked by eight threads on however many cores: the runs then fall
+  // differently at every call, each thread taking half of what a run has left as it comes free,
+  // and the arrays must still be those of one thread
+  const int n = 200;
+  const int num_vertices = (n + 1) * (n + 1);
+  std::vector<int> perm(static_cast<size_t>(num_vertices));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937(5));
+  MatX3i F = test::grid_faces(n);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      F(f, k) = perm[size_t(F(f, k))];
+    }
+  }
+  FaceAdjacency one;
+  {
+    tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    one = face_adjacency(F, num_vertices);
+  }
+  expect_matches_edge_map(F, one);
+  tbb::global_control eight(tbb::global_control::max_allowed_parallelism, 8);
+  tbb::task_arena arena(8);
+  for (int call = 0; call < 8; ++call) {
+    FaceAdjacency many;
+    arena.execute([&] { many = face_adjacency(F, num_vertices); });
+    expect_same_arrays(one, many);
+  }
 }
 
 TEST(FaceAdjacency, VertexIdsPastThirtyOneBitsAreRefused) {
