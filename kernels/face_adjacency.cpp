@@ -35,7 +35,8 @@ struct SideEdge {
 struct EdgeRun {
   std::vector<std::array<int32_t, 2>> edge_vertices;
   std::vector<int32_t> edge_faces;
-  std::vector<int64_t> edge_face_offsets;  // one past each edge's faces, from the run's start
+  // one past each edge's faces, from the run's start (the first run's led by its start, 0)
+  std::vector<int64_t> edge_face_offsets;
   // the face sides given an edge, where the run's edges are not yet the global ones, by the
   // block of faces they lie in (set block by block once the runs are laid end to end)
   std::vector<std::vector<SideEdge>> sides;
@@ -231,6 +232,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   int num_runs = 1;
   runs[0].next_stop.store(pack(0, num_vertices));
   runs[0].edges.reserve(nnz);
+  runs[0].edges.edge_face_offsets.push_back(0);  // (the first run's offsets become the adjacency's)
   // walk run r a block of vertices at a time, to wherever its stop is when it gets there
   constexpr int64_t kBlockVertices = 256;
   const auto walk_run = [&](Run& run) {
@@ -312,21 +314,17 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   }
   SV.reset();
 
-  if (num_runs == 1) {
-    // (one run: its arrays are the adjacency's, and its numbers already global)
-    EdgeRun& run = runs[0].edges;
-    adj.edge_vertices = std::move(run.edge_vertices);
-    adj.edge_faces = std::move(run.edge_faces);
-    adj.edge_face_offsets.reserve(run.edge_face_offsets.size() + 1);
-    adj.edge_face_offsets.push_back(0);
-    adj.edge_face_offsets.insert(adj.edge_face_offsets.end(), run.edge_face_offsets.begin(),
-                                 run.edge_face_offsets.end());
-  } else {
+  // the first run's arrays become the adjacency's (its numbers are the global ones, and it kept
+  // room for all the edges), the others' are copied after them
+  EdgeRun& first_run = runs[0].edges;
+  adj.edge_vertices = std::move(first_run.edge_vertices);
+  adj.edge_faces = std::move(first_run.edge_faces);
+  adj.edge_face_offsets = std::move(first_run.edge_face_offsets);
+  if (num_runs > 1) {
     adj.edge_vertices.resize(size_t(edge_start.back()));
     adj.edge_faces.resize(size_t(face_start.back()));
     adj.edge_face_offsets.resize(size_t(edge_start.back()) + 1);
-    adj.edge_face_offsets[0] = 0;
-    parallel_for(int64_t(0), int64_t(num_runs), [&](int64_t k) {
+    parallel_for(int64_t(1), int64_t(num_runs), [&](int64_t k) {
       EdgeRun& run = runs[size_t(by_first[size_t(k)])].edges;
       const int64_t e0 = edge_start[size_t(k)], q0 = face_start[size_t(k)];
       std::copy(run.edge_vertices.begin(), run.edge_vertices.end(), adj.edge_vertices.begin() + e0);
