@@ -233,7 +233,7 @@ FaceAdjacency face_adjacency(const MatX3i& F, int64_t num_vertices) {
   runs[0].next_stop.store(pack(0, num_vertices));
   runs[0].edges.reserve(nnz);
   runs[0].edges.edge_face_offsets.push_back(0);  // (the first run's offsets become the adjacency's)
-  // walk run r a block of vertices at a time, to wherever its stop is when it gets there
+  // walk a run a block of vertices at a time, to wherever its stop is when it gets there
   constexpr int64_t kBlockVertices = 256;
   const auto walk_run = [&](Run& run) {
     uint64_t state = run.next_stop.load();

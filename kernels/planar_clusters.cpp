@@ -608,20 +608,29 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     const int32_t n0 = int32_t(part_offsets[size_t(p)]);
     const int32_t n1 = int32_t(part_offsets[size_t(p) + 1]);
     // every root (a face of its own, or a patch's lowest face) as a cluster of its own, in
-    // chunks that a thread with nothing else to do may take
+    // chunks that a thread with nothing else to do may take; whether any face is not a root
+    std::atomic<bool> in_patches{false};
     parallel_for_ranges(n0, n1, int32_t(1024), [&](const IndexRange<int32_t>& range) {
+      bool other = false;
       for (int32_t n = range.begin(); n < range.end(); ++n) {
         const int32_t f = face_of_slot[size_t(n)];
         if (flat.root(f) == f) {
           init_face(f, n);
+        } else {
+          other = true;
         }
+      }
+      if (other) {
+        in_patches.store(true, std::memory_order_relaxed);
       }
     });
     // every other face into its patch's root, in face order (the slots' order within a part);
-    // the patches, by their roots' slots, as each meets its first other face
+    // the patches, by their roots' slots, as each meets its first other face (a part without
+    // patches, as in most scans, skips the pass)
     std::vector<int32_t> patches;
     int64_t merges = 0;
-    for (int32_t n = n0; n < n1; ++n) {
+    const int32_t n_end = in_patches.load(std::memory_order_relaxed) ? n1 : n0;
+    for (int32_t n = n0; n < n_end; ++n) {
       const int32_t f = face_of_slot[size_t(n)];
       const int32_t r = flat.root(f);
       if (r == f) {
