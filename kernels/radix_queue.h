@@ -32,10 +32,16 @@ struct RadixKey {
 /// pop. (Buckets by the highest differing bit, 129 of them, moved each key more often: the YCB
 /// mug's queue operations of one clustering, replayed, took 2.4-2.5 ms against 2.0 ms.)
 ///
-/// The least few keys wait apart, sorted: when the lowest non-empty bucket holds at most
-/// kFrontSize keys, they are sorted into the front at once (pops then take them in turn, and a
-/// key pushed at or below the front's largest goes into it in order) instead of being spread
-/// over the buckets below once per pop. A larger bucket is spread as in the plain radix heap.
+/// The least few keys wait apart, sorted, in the front: when the lowest non-empty bucket holds at
+/// most kFrontSize keys, they are sorted into the front at once (pops then take them in turn)
+/// instead of being spread over the buckets below once per pop; a larger bucket is spread as in
+/// the plain radix heap. A key pushed at or below the reference (the front's largest, the last
+/// key popped, or an assign's, below) goes into the front, in order.
+///
+/// An assign takes as its reference the least of kSample keys taken evenly through its input, and
+/// the keys below it start in the front. From the least key itself, a few outliers (the YCB mug's
+/// handful of pairs of cost 0) put every other key in one bucket of the highest digit, which was
+/// then spread whole, twice, before any key was near its place: 49k of the mug's 146k key moves.
 ///
 /// Pops come out in ascending key order; equal keys are interchangeable (a key is the whole
 /// item), so the order is fully determined by the keys pushed.
@@ -43,23 +49,56 @@ class RadixQueue {
  public:
   /// The most keys a bucket may hold to be sorted into the front whole.
   static constexpr size_t kFrontSize = 64;
+  /// How many keys, taken evenly through its input, an assign takes the least of as its
+  /// reference.
+  static constexpr size_t kSample = 64;
 
-  /// Queue the keys of `keys` (any order); the queue must be empty.
+  /// Queue the keys of `keys` (any order); the queue must be empty. (An emptied queue keeps its
+  /// buckets' room for the next assign.)
   void assign(const std::vector<RadixKey>& keys) {
     front_.clear();
-    // the least key as the reference, so that each key goes straight to the bucket of its
-    // highest digit apart from it (from zero, the keys of costs of one binade would all share a
-    // bucket, spread whole at the first pop)
-    last_ = keys.empty() ? RadixKey{} : *std::min_element(keys.begin(), keys.end());
-    for (const RadixKey& k : keys) {
-      put(k);
-    }
     size_ = keys.size();
+    if (keys.empty()) {
+      last_ = {};
+      return;
+    }
+    // the reference: the least of the sample, so that most keys go straight to the bucket of
+    // their highest digit apart from it (from zero, the keys of costs of one binade would all
+    // share a bucket, spread whole at the first pop)
+    const size_t stride = std::max<size_t>(1, keys.size() / kSample);
+    last_ = keys[0];
+    for (size_t i = stride; i < keys.size(); i += stride) {
+      if (keys[i] < last_) {
+        last_ = keys[i];
+      }
+    }
+    // the keys below it (about one in kSample, more where the sample missed a low tail) into the
+    // front, sorted, the others into their buckets
+    for (const RadixKey& k : keys) {
+      if (k < last_) {
+        front_.push_back(k);
+      } else {
+        put(k);
+      }
+    }
+    std::sort(front_.begin(), front_.end(),
+              [](const RadixKey& a, const RadixKey& b) { return b < a; });
+  }
+
+  /// The keys the queue has room for without allocating (its buckets' and front's capacities).
+  size_t capacity() const {
+    size_t n = front_.capacity();
+    for (const std::vector<RadixKey>& b : buckets_) {
+      n += b.capacity();
+    }
+    return n;
   }
 
   /// Queue key k; k must not be below the last key popped.
   void push(const RadixKey& k) {
-    if (!front_.empty() && !(last_ < k)) {
+    // at or below the reference, below every key in the buckets: into the front, in order, even
+    // an empty one (after an assign, a key between the last popped and the reference)
+    if (!(last_ < k)) {
       // (the front is sorted descending: its least key last)
       front_.insert(std::upper_bound(front_.begin(), front_.end(), k,
                                      [](const RadixKey& a, const RadixKey& b) { return b < a; }),
@@ -170,7 +209,9 @@ class RadixQueue {
   std::array<std::vector<RadixKey>, kBuckets> buckets_;
   std::array<uint64_t, (kBuckets + 63) / 64> full_{};  // bit b: bucket b holds keys
   std::vector<RadixKey> front_;  // the least keys, descending, all at or below last_
-  RadixKey last_;                // the reference key: the front's largest, or the last popped
+  // the reference key: the front's largest, or the last popped, or the sample's least (at or
+  // above the front's keys) after an assign
+  RadixKey last_;
   size_t size_ = 0;
 };
 

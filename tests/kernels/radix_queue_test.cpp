@@ -115,6 +115,28 @@ TEST(RadixQueue, KeysDifferingFromEachDigitDownComeOutInOrder) {
   }
 }
 
+// a few keys far below the others (as the clustering's pairs of cost 0), where the assign's
+// sample does not look: they wait below its reference, and keys pushed between them and it once
+// they are all popped (the front empty) still come out before the rest
+TEST(RadixQueue, KeysBelowTheSampledReferenceAndPushesBetweenComeOutFirst) {
+  std::mt19937_64 rng(5);
+  // the least of the others first, where the sample takes it as its reference
+  std::vector<RadixKey> keys = {{1000, 0}};
+  for (int i = 1; i < 2000; ++i) {
+    keys.push_back({1000 + rng() % 1000, 1 + rng() % 1000});
+  }
+  // (the sample takes every 31st key from the first: these five it passes over)
+  for (uint64_t lo = 0; lo < 5; ++lo) {
+    keys.insert(keys.begin() + 1 + std::ptrdiff_t(lo), RadixKey{0, lo});
+  }
+  ASSERT_EQ(keys.size() / RadixQueue::kSample, 31u);
+  const auto pushes = [](const RadixKey& k, int) {
+    return k == RadixKey{0, 4} ? std::vector<RadixKey>{{0, 60}, {0, 50}, {999, 7}}
+                               : std::vector<RadixKey>{};
+  };
+  EXPECT_EQ(pops_match_a_heap(keys, pushes, "outliers"), int(keys.size()) + 3);
+}
+
 TEST(RadixQueue, TheLargestKeysComeOutLast) {
   RadixQueue queue;
   const uint64_t top = ~uint64_t(0);
