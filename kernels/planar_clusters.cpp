@@ -16,6 +16,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "kernels/parallel_for.h"
 #include "kernels/radix_queue.h"
@@ -273,13 +274,18 @@ struct PairState {
 // merging looks one up at every queue pop
 class PairStates {
  public:
-  explicit PairStates(size_t expected) {
+  // no pair known, with room for about `expected` (the slots' memory kept where it is enough)
+  void reset(size_t expected) {
     size_t capacity = 64;
     while (capacity < 2 * expected) {
       capacity *= 2;
     }
     slots_.assign(capacity, {});
+    size_ = 0;
   }
+
+  // the bytes its slots hold
+  size_t bytes() const { return slots_.capacity() * sizeof(Slot); }
 
   // fetch the slot of a pair ahead of find
   void prefetch(uint64_t key) const { __builtin_prefetch(&slots_[slot(key)]); }
@@ -333,6 +339,59 @@ class PairStates {
   }
   std::vector<Slot> slots_;
   size_t size_ = 0;
+};
+
+// what a merging run allocates, kept on each thread from run to run and call to call: a fresh
+// queue's buckets grow by doubling, copying their keys each time, and a fresh memo and key array
+// are new allocations to fill (the YCB mug on 2 threads 5.27 -> 5.16 ms with the queue and memo
+// kept; see bench/README)
+struct RunScratch {
+  std::vector<RadixKey> entries;
+  RadixQueue queue;
+  PairStates known;
+};
+
+// a RunScratch for one run: one the thread kept, else a new one; given back for the next run
+// unless its queue is not empty (a run that threw) or it holds more than kKeepBytes. (A run never
+// waits on the pool, so its thread starts no other run meanwhile; if one did, it would lease a
+// second scratch.)
+class ScratchLease {
+ public:
+  static constexpr size_t kKeepBytes = size_t(16) << 20;
+
+  ScratchLease() {
+    std::vector<std::unique_ptr<RunScratch>>& kept = spares();
+    if (kept.empty()) {
+      scratch_ = std::make_unique<RunScratch>();
+    } else {
+      scratch_ = std::move(kept.back());
+      kept.pop_back();
+    }
+  }
+  ~ScratchLease() {
+    const size_t bytes =
+        sizeof(RadixKey) * (scratch_->entries.capacity() + scratch_->queue.capacity()) +
+        scratch_->known.bytes();
+    if (!scratch_->queue.empty() || bytes > kKeepBytes) {
+      return;
+    }
+    try {
+      spares().push_back(std::move(scratch_));
+    } catch (...) {
+      // (no room to keep it: freed)
+    }
+  }
+  ScratchLease(const ScratchLease&) = delete;
+  ScratchLease& operator=(const ScratchLease&) = delete;
+
+  RunScratch& operator*() const { return *scratch_; }
+
+ private:
+  static std::vector<std::unique_ptr<RunScratch>>& spares() {
+    thread_local std::vector<std::unique_ptr<RunScratch>> kept;
+    return kept;
+  }
+  std::unique_ptr<RunScratch> scratch_;
 };
 
 // a queue entry: a pair of faces (a, b) keyed by a lower bound of its clusters' merge cost,
@@ -742,8 +801,10 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // at every pop would bounce them between the threads)
     Stats st;
     // the queue: each pair keyed by a lower bound of its merge cost, against the clusters as
-    // they are now
-    std::vector<RadixKey> entries;
+    // they are now (in the arrays this thread's last run left)
+    const ScratchLease lease;
+    std::vector<RadixKey>& entries = (*lease).entries;
+    entries.clear();
     entries.reserve(pairs.size());
     // (in batches: the merged moments of each pair, then the batch's eigenvalue bounds at once)
     constexpr size_t kBatch = 64;
@@ -767,7 +828,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       }
     }
     // (monotone: a pair goes back in only at a key above the one just taken)
-    RadixQueue queue;
+    RadixQueue& queue = (*lease).queue;
     queue.assign(entries);
     auto top_cost = [&] { return std::bit_cast<double>(queue.top().hi); };
 
@@ -775,7 +836,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // again through each dual edge of a shared border, and needs no fit while refused, until
     // one side has grown, nor another entry while one with a higher key waits for it, nor its
     // key's eigenvalue bound again while neither side has grown
-    PairStates known(pairs.size());
+    PairStates& known = (*lease).known;
+    known.reset(pairs.size());
 
     // merge cheapest first, re-keying stale entries
     while (!queue.empty()) {
