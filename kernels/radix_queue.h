@@ -40,8 +40,9 @@ struct RadixKey {
 ///
 /// An assign takes as its reference the least of kSample keys taken evenly through its input, and
 /// the keys below it start in the front. From the least key itself, a few outliers (the YCB mug's
-/// handful of pairs of cost 0) put every other key in one bucket of the highest digit, which was
-/// then spread whole, twice, before any key was near its place: 49k of the mug's 146k key moves.
+/// handful of pairs of cost 0) put every other key in one bucket of the highest digit, spread
+/// whole, then again a digit down, before any key was near its place: the mug's spreads moved
+/// keys 146k times from the least key, 119k times from the sample's.
 ///
 /// Pops come out in ascending key order; equal keys are interchangeable (a key is the whole
 /// item), so the order is fully determined by the keys pushed.
