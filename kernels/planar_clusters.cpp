@@ -384,7 +384,7 @@ class ScratchLease {
   ScratchLease(const ScratchLease&) = delete;
   ScratchLease& operator=(const ScratchLease&) = delete;
 
-  RunScratch& operator*() const { return *scratch_; }
+  RunScratch* operator->() const { return scratch_.get(); }
 
  private:
   static std::vector<std::unique_ptr<RunScratch>>& spares() {
@@ -803,7 +803,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // the queue: each pair keyed by a lower bound of its merge cost, against the clusters as
     // they are now (in the arrays this thread's last run left)
     const ScratchLease lease;
-    std::vector<RadixKey>& entries = (*lease).entries;
+    std::vector<RadixKey>& entries = lease->entries;
     entries.clear();
     entries.reserve(pairs.size());
     // (in batches: the merged moments of each pair, then the batch's eigenvalue bounds at once)
@@ -828,7 +828,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       }
     }
     // (monotone: a pair goes back in only at a key above the one just taken)
-    RadixQueue& queue = (*lease).queue;
+    RadixQueue& queue = lease->queue;
     queue.assign(entries);
     auto top_cost = [&] { return std::bit_cast<double>(queue.top().hi); };
 
@@ -836,7 +836,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // again through each dual edge of a shared border, and needs no fit while refused, until
     // one side has grown, nor another entry while one with a higher key waits for it, nor its
     // key's eigenvalue bound again while neither side has grown
-    PairStates& known = (*lease).known;
+    PairStates& known = lease->known;
     known.reset(pairs.size());
 
     // merge cheapest first, re-keying stale entries
