@@ -82,8 +82,7 @@ class RadixQueue {
         put(k);
       }
     }
-    std::sort(front_.begin(), front_.end(),
-              [](const RadixKey& a, const RadixKey& b) { return b < a; });
+    std::sort(front_.begin(), front_.end(), descending);
   }
 
   /// The keys the queue has room for without allocating (its buckets' and front's capacities).
@@ -100,10 +99,7 @@ class RadixQueue {
     // at or below the reference, below every key in the buckets: into the front, in order, even
     // an empty one (after an assign, a key between the last popped and the reference)
     if (!(last_ < k)) {
-      // (the front is sorted descending: its least key last)
-      front_.insert(std::upper_bound(front_.begin(), front_.end(), k,
-                                     [](const RadixKey& a, const RadixKey& b) { return b < a; }),
-                    k);
+      front_.insert(std::upper_bound(front_.begin(), front_.end(), k, descending), k);
     } else {
       put(k);
     }
@@ -129,6 +125,12 @@ class RadixQueue {
   }
 
  private:
+  // the front's order, its least key last (a function object, so that the sorts inline it)
+  struct Descending {
+    bool operator()(const RadixKey& a, const RadixKey& b) const { return b < a; }
+  };
+  static constexpr Descending descending{};
+
   static constexpr int kDigitBits = 4;
   // (whole digits only: the highest one's buckets must lie inside the array)
   static_assert(128 % kDigitBits == 0);
@@ -179,8 +181,7 @@ class RadixQueue {
         // the buckets differs from it in the same highest digit, with the same value there, as
         // from the old one)
         front_.assign(from.begin(), from.end());
-        std::sort(front_.begin(), front_.end(),
-                  [](const RadixKey& a, const RadixKey& b) { return b < a; });
+        std::sort(front_.begin(), front_.end(), descending);
         last_ = front_.front();
         from.clear();
         return;
