@@ -574,6 +574,13 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   const auto breaks_bounds = [&](double lo, double hi, double min_cos) {
     return hi - lo > options.thickness || min_cos < cos_max_angle;
   };
+  // whether some face of cluster X surely strays from a unit normal n by more than max_angle:
+  // its faces' mean normal ns / area does (were every n·n_f at least cos max_angle, so would
+  // be their area-weighted mean), by a margin far above the sums' rounding
+  const double strays_cos = cos_max_angle - 1e-9;
+  const auto strays = [&](const Cluster& X, const Eigen::Vector3d& n) {
+    return n.dot(X.ns) < strays_cos * X.area;
+  };
   // scan the member list from slot `head`: the exact slab interval and squared radius about
   // (n, c), and the largest face angle, widening lo, hi, radius2 and min_cos; stops early (and
   // returns false) at the first face where they break the bounds, as they then stay broken
@@ -945,8 +952,13 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       const bool has_normals = A.has_normals || B.has_normals;
       const Angle angle_bound = half;
 
-      // undecided by the bounds: scan the members for the exact values
+      // undecided by the bounds: refused at once where a cluster's mean face normal strays
+      // past the angle (most refusals at a crease), else the members scanned for the exact values
       if (breaks_bounds(lo, hi, angle_bound.c)) {
+        if (strays(A, m.normal) || strays(B, m.normal)) {
+          refuse();
+          continue;
+        }
         ++st.exact_checks;
         double e_lo = 0, e_hi = 0, e_radius2 = 0, e_cos = 1;
         // (the cluster of less area first: a merge is mostly refused for the faces of the

@@ -53,7 +53,8 @@ int planar_cluster_parts(int64_t num_faces);
 /// is refused when the merged slab exceeds `thickness` or a face strays from the fitted normal
 /// by more than `max_angle`. Both are decided in O(1) from per-cluster bounds (a slab interval
 /// with a radius, a cone of face normals) where they suffice, by a scan of the members where
-/// not. Ties go to the lower face ids.
+/// not, unless a cluster's mean face normal already strays past `max_angle` (then some face
+/// surely does). Ties go to the lower face ids.
 ///
 /// First, before any queue: neighbouring faces whose normals agree to rounding (1 - cos below
 /// 1e-12) and whose vertices lie within 1e-6 x thickness of each other's plane join in coplanar

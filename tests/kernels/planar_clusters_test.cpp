@@ -121,6 +121,43 @@ Mesh bent_strip(int segments, double side, double step) {
   return m;
 }
 
+// a strip of `segments` squares of side `side`, tilted by +tilt and -tilt in turn (a zigzag
+// roof; two triangles a square)
+Mesh zigzag_strip(int segments, double side, double tilt) {
+  Mesh m;
+  m.V.resize(2 * (segments + 1), 3);
+  for (int i = 0; i <= segments; ++i) {
+    const double x = i * side * std::cos(tilt), z = i % 2 == 0 ? 0.0 : side * std::sin(tilt);
+    m.V.row(2 * i) << x, 0, z;
+    m.V.row(2 * i + 1) << x, side, z;
+  }
+  m.F.resize(2 * segments, 3);
+  for (int i = 0; i < segments; ++i) {
+    m.F.row(2 * i) << 2 * i, 2 * i + 2, 2 * i + 3;
+    m.F.row(2 * i + 1) << 2 * i, 2 * i + 3, 2 * i + 1;
+  }
+  return m;
+}
+
+TEST(PlanarClusters, AMergeAcrossASharpCreaseIsRefusedWithoutAMemberScan) {
+  // 1 mm squares at +35 and -35 degrees: two neighbours fit a slab of 0.6 mm, but their faces
+  // lie 35 degrees off the plane between them, past the 30 degree bound. The cone bound cannot
+  // decide that (it only ever proves a merge within the bounds); each square's mean face normal
+  // does, so no merge needs its members scanned
+  const Mesh m = zigzag_strip(40, 0.001, 35 * std::numbers::pi / 180);
+  const PlanarClusters c = cluster(m);
+  EXPECT_EQ(c.num_clusters, 40);
+  EXPECT_EQ(c.coplanar_merges, 40);
+  EXPECT_GE(c.refusals, 39);
+  EXPECT_EQ(c.exact_checks, 0);
+  // at 25 degrees the squares pair up within the bounds
+  const PlanarClusters gentle = cluster(zigzag_strip(40, 0.001, 25 * std::numbers::pi / 180));
+  EXPECT_LT(gentle.num_clusters, 40);
+  double slab, angle;
+  worst_cluster(zigzag_strip(40, 0.001, 25 * std::numbers::pi / 180), gentle, slab, angle);
+  EXPECT_LE(angle, PlanarClusterOptions{}.max_angle + 1e-12);
+}
+
 TEST(PlanarClusters, APatchThatCreepsPastTheSlabIsLeftToTheQueue) {
   // each square is within rounding of its neighbour's plane (1.4e-6 rad, 3 nm), so the
   // pre-pass links all 6,000, yet the arc sags by about 13 mm over its 12 m: the patch must
