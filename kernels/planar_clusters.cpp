@@ -1075,11 +1075,19 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     out.refusals += s.refusals;
   }
 
+  // each slot's root, in one pass up the slots: a slot's parent is a lower slot (within a part,
+  // merges go into the cluster of the lower lowest face, whose slots are the lower ones), whose
+  // root is then known, but where a merge across a part border linked it higher (then found)
+  std::vector<int32_t> root(static_cast<size_t>(nf));
+  for (int32_t n = 0; n < nf; ++n) {
+    const int32_t p = sets.parent(n);
+    root[size_t(n)] = p == n ? n : p < n ? root[size_t(p)] : find(n);
+  }
   // number the clusters by their lowest face
   out.face_cluster.assign(size_t(nf), -1);
   std::vector<int32_t> id(size_t(nf), -1);
   for (int32_t f = 0; f < nf; ++f) {
-    const int32_t r = find(slot_of_face[size_t(f)]);
+    const int32_t r = root[size_t(slot_of_face[size_t(f)])];
     if (id[size_t(r)] < 0) {
       id[size_t(r)] = out.num_clusters++;
     }

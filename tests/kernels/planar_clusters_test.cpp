@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -275,6 +276,15 @@ TEST(PlanarClusters, SameClustersForOneAndTwoThreads) {
     const PlanarClusters two = cluster_on_threads(m.mesh, 2);
     EXPECT_EQ(one.face_cluster, two.face_cluster);
     EXPECT_EQ(one.num_clusters, two.num_clusters);
+    // every merge, across part borders too, leaves one cluster fewer; the ids are those of the
+    // clusters, 0 to num_clusters - 1 in the order of their lowest faces
+    EXPECT_EQ(two.num_clusters, m.mesh.F.rows() - two.merges);
+    int32_t next_id = 0;
+    for (const int32_t id : two.face_cluster) {
+      ASSERT_LE(id, next_id);
+      next_id = std::max(next_id, id + 1);
+    }
+    EXPECT_EQ(next_id, two.num_clusters);
     // the borders between parts keep the bounds too
     double slab, angle;
     worst_cluster(m.mesh, two, slab, angle);
@@ -292,6 +302,26 @@ TEST(PlanarClusters, ABumpyPlaneInEightPartsIsOneCluster) {
   const PlanarClusters c = cluster(m);
   EXPECT_LT(c.coplanar_merges, 100);
   EXPECT_EQ(c.num_clusters, 1);
+}
+
+TEST(PlanarClusters, ABumpyPlaneWithItsFacesShuffledIsOneCluster) {
+  // the faces in random order: a part's lowest face is anywhere in it, so the merges across
+  // part borders link a cluster's root under a higher slot, and at the next level that one
+  // under another; every face must still be numbered by the one cluster's root
+  Mesh m = jittered_grid(130, 7, [](double, double) { return 0.0; });
+  std::vector<int> order(size_t(m.F.rows()));
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(3));
+  MatX3i shuffled(m.F.rows(), 3);
+  for (size_t i = 0; i < order.size(); ++i) {
+    shuffled.row(Eigen::Index(i)) = m.F.row(order[i]);
+  }
+  m.F = shuffled;
+  ASSERT_EQ(planar_cluster_parts(m.F.rows()), 4);
+  const PlanarClusters c = cluster(m);
+  EXPECT_EQ(c.num_clusters, 1);
+  EXPECT_EQ(c.num_clusters, m.F.rows() - c.merges);
+  EXPECT_EQ(std::count(c.face_cluster.begin(), c.face_cluster.end(), 0), m.F.rows());
 }
 
 TEST(PlanarClusters, APlaneIsFittedOnlyToAPairThatIsNext) {
