@@ -533,7 +533,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // starts as a cluster of its own or roots a coplanar patch (first writes cost page faults)
   const std::unique_ptr<Cluster[]> clusters =
       std::make_unique_for_overwrite<Cluster[]>(static_cast<size_t>(nf));
-  DisjointSets sets(static_cast<size_t>(nf));  // over slots
+  // over slots, each part's set by the thread that makes its records (so the entries are in that
+  // thread's cache)
+  DisjointSets sets(static_cast<size_t>(nf), DisjointSets::Unset{});
   // the faces of each part, ascending: face_of_slot; and slot_of_face, its inverse (made below)
   std::vector<int32_t> face_of_slot(static_cast<size_t>(nf));
   std::vector<int32_t> slot_of_face(static_cast<size_t>(nf));
@@ -665,6 +667,10 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
   }
 
+  // cluster versions (merges made into each), for the memo of refused pairs, by slot (each
+  // part's zeroed with its sets)
+  const std::unique_ptr<uint32_t[]> version =
+      std::make_unique_for_overwrite<uint32_t[]>(static_cast<size_t>(nf));
   std::atomic<int64_t> patch_merges{0};
   // the records of part p: each face as a cluster of its own, then each coplanar patch of the
   // part as one cluster, its members listed in face order, its moments summed in that order, its
@@ -673,10 +679,13 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   const auto part_records = [&](int p) {
     const int32_t n0 = int32_t(part_offsets[size_t(p)]);
     const int32_t n1 = int32_t(part_offsets[size_t(p) + 1]);
-    // every root (a face of its own, or a patch's lowest face) as a cluster of its own, in
-    // chunks that a thread with nothing else to do may take; whether any face is not a root
+    // every slot a set of its own at version 0, and every root (a face of its own, or a patch's
+    // lowest face) a cluster of its own, in chunks that a thread with nothing else to do may
+    // take; whether any face is not a root
     std::atomic<bool> in_patches{false};
     parallel_for_ranges(n0, n1, int32_t(1024), [&](const IndexRange<int32_t>& range) {
+      sets.reset(range.begin(), range.end());
+      std::fill(version.get() + range.begin(), version.get() + range.end(), 0);
       bool other = false;
       for (int32_t n = range.begin(); n < range.end(); ++n) {
         const int32_t f = face_of_slot[size_t(n)];
@@ -776,8 +785,6 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
   };
 
-  // cluster versions (merges made into each), for the memo of refused pairs
-  std::vector<uint32_t> version(size_t(nf), 0);
   auto pair_key = [](int32_t lo, int32_t hi) {
     return (uint64_t(uint32_t(lo)) << 32) | uint32_t(hi);
   };

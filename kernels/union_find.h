@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <numeric>
 #include <utility>
 #include <vector>
@@ -16,7 +17,20 @@ namespace plinth {
 /// choose the root. Path halving keeps finds near O(1).
 class DisjointSets {
  public:
-  explicit DisjointSets(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  explicit DisjointSets(size_t n) : parent_(std::make_unique_for_overwrite<int32_t[]>(n)) {
+    reset(0, int32_t(n));
+  }
+
+  /// Leaves the ids unset; they must be made sets of their own by reset before any other call
+  /// reads them. So that each thread can set the ids it will work on: the entries are then in
+  /// its own cache, not in that of the thread that made the sets.
+  struct Unset {};
+  DisjointSets(size_t n, Unset) : parent_(std::make_unique_for_overwrite<int32_t[]>(n)) {}
+
+  /// Each id in [begin, end) a set of its own.
+  void reset(int32_t begin, int32_t end) {
+    std::iota(parent_.get() + begin, parent_.get() + end, begin);
+  }
 
   /// The root of x's set (its lowest id, but where attach chose another). An entry is written only
   /// when halving changes it: a store of the same value still takes its cache line from other
@@ -100,7 +114,7 @@ class DisjointSets {
     return x;
   }
 
-  std::vector<int32_t> parent_;
+  std::unique_ptr<int32_t[]> parent_;
 };
 
 }  // namespace plinth

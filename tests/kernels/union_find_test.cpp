@@ -31,6 +31,26 @@ TEST(DisjointSets, RootIsTheLowestIdWhateverTheOrder) {
   EXPECT_EQ(a.find(2), 1);
 }
 
+TEST(DisjointSets, UnsetIdsResetByRangeAreSetsOfTheirOwn) {
+  // ids left unset, then set in two ranges (as two threads would): the same sets as fresh ones
+  DisjointSets a(6, DisjointSets::Unset{});
+  a.reset(3, 6);
+  a.reset(0, 3);
+  for (int32_t x = 0; x < 6; ++x) {
+    EXPECT_EQ(a.find(x), x) << x;
+  }
+  a.unite(5, 1);
+  a.attach(4, 2);
+  a.reset(0, 1);
+  EXPECT_EQ(a.find(5), 1);
+  EXPECT_EQ(a.root(4), 2);
+  EXPECT_EQ(a.parent(3), 3);
+  // a reset range's ids leave their sets
+  a.reset(4, 6);
+  EXPECT_EQ(a.find(5), 5);
+  EXPECT_EQ(a.find(4), 4);
+}
+
 TEST(DisjointSets, ConcurrentUnitesGiveTheSerialSets) {
   // two threads join the halves of 400,000 random pairs over 100,000 ids (sets merge across the
   // halves all the time): every id ends under the root a serial run gives it, the lowest id
