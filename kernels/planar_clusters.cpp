@@ -1082,9 +1082,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     out.refusals += s.refusals;
   }
 
-  // each slot's root, in one pass up the slots: a slot's parent is a lower slot (within a part,
-  // merges go into the cluster of the lower lowest face, whose slots are the lower ones), whose
-  // root is then known, but where a merge across a part border linked it higher (then found)
+  // each slot's root, in one pass up the slots: a slot's parent is a lower slot, whose root is
+  // then known (within a part, merges go into the cluster of the lower lowest face, whose slots
+  // are the lower ones), unless a merge across a part border linked it higher: then it is found
   std::vector<int32_t> root(static_cast<size_t>(nf));
   for (int32_t n = 0; n < nf; ++n) {
     const int32_t p = sets.parent(n);
