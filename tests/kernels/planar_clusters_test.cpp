@@ -152,10 +152,11 @@ TEST(PlanarClusters, AMergeAcrossASharpCreaseIsRefusedWithoutAMemberScan) {
   EXPECT_GE(c.refusals, 39);
   EXPECT_EQ(c.exact_checks, 0);
   // at 25 degrees the squares pair up within the bounds
-  const PlanarClusters gentle = cluster(zigzag_strip(40, 0.001, 25 * std::numbers::pi / 180));
+  const Mesh gentle_strip = zigzag_strip(40, 0.001, 25 * std::numbers::pi / 180);
+  const PlanarClusters gentle = cluster(gentle_strip);
   EXPECT_LT(gentle.num_clusters, 40);
   double slab, angle;
-  worst_cluster(zigzag_strip(40, 0.001, 25 * std::numbers::pi / 180), gentle, slab, angle);
+  worst_cluster(gentle_strip, gentle, slab, angle);
   EXPECT_LE(angle, PlanarClusterOptions{}.max_angle + 1e-12);
 }
 
