@@ -620,13 +620,15 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   parallel_for_ranges(int32_t(0), nf, int32_t(4096), [&](const IndexRange<int32_t>& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       const Eigen::Vector3d& n_f = face_normal[size_t(f)];
-      const Eigen::Vector3d p_f = V.row(F(f, 0)).transpose();
       for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
            ++q) {
         const int32_t g = adj.neighbors[size_t(q)];
         if (g <= f || n_f.dot(face_normal[size_t(g)]) < flat_cos) {
           continue;  // zero-area faces have a zero normal and never pass
         }
+        // (f's vertex read only here: few pairs get this far on a scan, and the positions are
+        // mostly another core's lines, each a wait)
+        const Eigen::Vector3d p_f = V.row(F(f, 0)).transpose();
         bool in_plane = true;
         for (int k = 0; k < 3 && in_plane; ++k) {
           in_plane = std::abs(n_f.dot(V.row(F(g, k)).transpose() - p_f)) <= flat_dist;
