@@ -677,7 +677,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // the records of part p: each face as a cluster of its own, then each coplanar patch of the
   // part as one cluster, its members listed in face order, its moments summed in that order, its
   // bounds measured exactly (a patch that, by creeping along many faces, breaks the bounds stays
-  // as single faces). A patch lies in its root's part, so the part's thread makes it whole
+  // as single faces). A patch lies in its root's part, so the part's thread makes it whole.
+  // Whether any face of the part is then in a patch (not a root of its own)
   const auto part_records = [&](int p) {
     const int32_t n0 = int32_t(part_offsets[size_t(p)]);
     const int32_t n1 = int32_t(part_offsets[size_t(p) + 1]);
@@ -753,6 +754,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       }
     }
     patch_merges += merges;
+    return merges > 0;
   };
 
   // each dual-graph edge once, within its part or across a border. The parts are the leaves of
@@ -765,8 +767,10 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   std::vector<std::vector<Pairs>> border(static_cast<size_t>(num_parts),
                                          std::vector<Pairs>(size_t(levels)));
   // the pairs within part p, into inside, and its border edges, into border[p]: reads the sets of
-  // part p's slots only, so other parts may merge meanwhile
-  const auto part_pairs = [&](int p, Pairs& inside) {
+  // part p's slots only, so other parts may merge meanwhile. Pairs within one patch are left
+  // out; where no face of the part is in a patch (most parts of a scan), every slot is a root of
+  // its own and the test is skipped
+  const auto part_pairs = [&](int p, bool patched, Pairs& inside) {
     // (a closed mesh has 1.5 edges a face)
     inside.reserve(size_t(3 * (part_offsets[size_t(p) + 1] - part_offsets[size_t(p)]) / 2));
     for (int64_t i = part_offsets[size_t(p)]; i < part_offsets[size_t(p) + 1]; ++i) {
@@ -780,8 +784,11 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         const int p_g = part[size_t(g)];
         if (p_g != p) {
           border[size_t(p)][size_t(std::bit_width(unsigned(p ^ p_g)) - 1)].emplace_back(f, g);
-        } else if (sets.root(int32_t(i)) != sets.root(slot_of_face[size_t(g)])) {
-          inside.emplace_back(int32_t(i), slot_of_face[size_t(g)]);
+        } else {
+          const int32_t m = slot_of_face[size_t(g)];
+          if (!patched || sets.root(int32_t(i)) != sets.root(m)) {
+            inside.emplace_back(int32_t(i), m);
+          }
         }
       }
     }
@@ -1055,9 +1062,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // records in chunks that a thread with nothing else to do may take)
   parallel_for(0, num_parts, [&](int) {
     const int p = next_part.fetch_add(1);
-    part_records(p);
+    const bool patched = part_records(p);
     Pairs inside;
-    part_pairs(p, inside);
+    part_pairs(p, patched, inside);
     run(inside, false, stats[size_t(p)]);
     climb(-1, p);
     // no part left to start: the subtrees left waiting
