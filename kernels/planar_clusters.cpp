@@ -678,7 +678,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // part as one cluster, its members listed in face order, its moments summed in that order, its
   // bounds measured exactly (a patch that, by creeping along many faces, breaks the bounds stays
   // as single faces). A patch lies in its root's part, so the part's thread makes it whole.
-  // Whether any face of the part is then in a patch (not a root of its own)
+  // Returns whether any face of the part is then in a patch (not a root of its own)
   const auto part_records = [&](int p) {
     const int32_t n0 = int32_t(part_offsets[size_t(p)]);
     const int32_t n1 = int32_t(part_offsets[size_t(p) + 1]);
@@ -785,9 +785,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         if (p_g != p) {
           border[size_t(p)][size_t(std::bit_width(unsigned(p ^ p_g)) - 1)].emplace_back(f, g);
         } else {
-          const int32_t m = slot_of_face[size_t(g)];
-          if (!patched || sets.root(int32_t(i)) != sets.root(m)) {
-            inside.emplace_back(int32_t(i), m);
+          const int32_t slot_g = slot_of_face[size_t(g)];
+          if (!patched || sets.root(int32_t(i)) != sets.root(slot_g)) {
+            inside.emplace_back(int32_t(i), slot_g);
           }
         }
       }
