@@ -768,8 +768,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
                                          std::vector<Pairs>(size_t(levels)));
   // the pairs within part p, into inside, and its border edges, into border[p]: reads the sets of
   // part p's slots only, so other parts may merge meanwhile. Pairs within one patch are left
-  // out; where no face of the part is in a patch (most parts of a scan), every slot is a root of
-  // its own and the test is skipped
+  // out (the queue's build would drop them too, but only after two finds each, and a CAD model
+  // has many); where no face of the part is in a patch (most parts of a scan), every slot is a
+  // root of its own and the test is skipped
   const auto part_pairs = [&](int p, bool patched, Pairs& inside) {
     // (a closed mesh has 1.5 edges a face)
     inside.reserve(size_t(3 * (part_offsets[size_t(p) + 1] - part_offsets[size_t(p)]) / 2));
