@@ -4,13 +4,17 @@
 // Counters: triangles/s, clusters, and per merge made: the merge tests that needed a member
 // scan (scans), the queue entries taken (pops), the plane fits (fits) and the share of merges
 // the coplanar pre-pass made without the queue (coplanar).
-// Each at 1 and 2 threads (wall time: the parts run at once).
+// Each at 1 and 2 threads (wall time: the parts run at once); the clustering's median and 99th
+// percentile call beside its mean.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include "bench/bench_models.h"
 #include "bench/vsa_peer.h"
@@ -20,18 +24,37 @@
 namespace plinth::bench {
 namespace {
 
+// the q-quantile (0..1) of some call times, by the nearest rank (0 for none)
+double quantile(std::vector<double> times, double q) {
+  if (times.empty()) {
+    return 0;
+  }
+  const size_t k = std::min(times.size() - 1, size_t(q * double(times.size())));
+  std::nth_element(times.begin(), times.begin() + std::ptrdiff_t(k), times.end());
+  return times[k];
+}
+
 // adjacency + clustering, 5 mm and 30 degrees, on state.range(0) threads, as the engine runs
-// them (adjacent_planar_clusters: the adjacency beside the faces' planes)
+// them (adjacent_planar_clusters: the adjacency beside the faces' planes). Besides the mean
+// time a call (the benchmark's figure), the median and 99th percentile call (call_p50_ms,
+// call_p99_ms): on a shared VM a few calls that the host holds up move the mean, not the median
 void BM_PlanarClusters(benchmark::State& state, const BenchModel* b) {
   const Mesh& m = b->model.mesh;
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
   PlanarClusters c;
+  std::vector<double> call_ms;
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     AdjacentPlanarClusters both = adjacent_planar_clusters(m.V, m.F);
+    call_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count());
     c = std::move(both.clusters);
     benchmark::DoNotOptimize(both);
   }
   state.SetItemsProcessed(state.iterations() * m.F.rows());
+  state.counters["call_p50_ms"] = quantile(call_ms, 0.5);
+  state.counters["call_p99_ms"] = quantile(call_ms, 0.99);
   const ClusterBounds bounds = measure_cluster_bounds(m.V, m.F, c.face_cluster);
   state.counters["clusters"] = c.num_clusters;
   state.counters["max_slab_mm"] = bounds.max_slab * 1e3;
