@@ -27,10 +27,12 @@ SAN_ENV := ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests
 # tests too slow under a sanitizer for CI, and what they cover is covered by others there:
 # the 10,000-pose reach check, the 200-model sweep, the random kills (SQLite's durability, not
 # memory: the SIGTERM, full-disk and read-only runs stay), the demo, MPI, the headless browser
-# and the shared datasets' large models
-SAN_SKIP := ReachMap\.|SweepOfEveryPsbModel|SweepKilledAndResumed|Demo|Mpirun|Chromium|SharedDatasets|RealData
-# under TSan: the tests that run code on two threads, without the slowest reach map ones
-TSAN_SKIP := ReachMap.HoldsThePoses|ReachMap.BinsAndCoordinates|RealData
+# and the shared datasets' large models; and cluster_calls' runs (a bench tool these builds do
+# not make)
+SAN_SKIP := ClusterCalls\.|ReachMap\.|SweepOfEveryPsbModel|SweepKilledAndResumed|Demo|Mpirun|Chromium|SharedDatasets|RealData
+# under TSan: the tests that run code on two threads, without the slowest reach map ones (nor
+# cluster_calls')
+TSAN_SKIP := ClusterCalls\.|ReachMap.HoldsThePoses|ReachMap.BinsAndCoordinates|RealData
 
 .PHONY: deps configure build demo test bench gate bench-baseline sanitize fuzz tsan clean
 

@@ -27,6 +27,21 @@ target_link_libraries(cluster_bench PRIVATE CGAL::CGAL)
 add_executable(cluster_memory cluster_memory.cpp)
 target_link_libraries(cluster_memory PRIVATE plinth_engine TBB::tbb plinth_warnings)
 
+# the clustering call by call (bench/ab.sh alternates two builds of it, bench/variant.sh builds
+# it with another kernel)
+add_executable(cluster_calls cluster_calls.cpp bench_models.cpp)
+target_link_libraries(cluster_calls PRIVATE plinth_engine TBB::tbb plinth_warnings)
+target_compile_definitions(cluster_calls PRIVATE PLINTH_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# (the generated mug needs no shared data; the sanitizer runs leave these out: they build only
+# plinth and its tests)
+add_test(NAME ClusterCalls.TimesTheCallsAndHashesTheClusters COMMAND cluster_calls mug_generated 2 4)
+set_tests_properties(ClusterCalls.TimesTheCallsAndHashesTheClusters PROPERTIES
+  PASS_REGULAR_EXPRESSION
+  "mug_generated: 4188 faces, 2 threads, 2 calls kept of 4: median [0-9.]+ ms, mean [0-9.]+ ms, p99 [0-9.]+ ms; [1-9][0-9]* clusters, [0-9]+ merges, [0-9]+ pops, [0-9]+ fits; hash [0-9a-f]+")
+add_test(NAME ClusterCalls.NamesAModelItCannotFind COMMAND cluster_calls no_such_model)
+set_tests_properties(ClusterCalls.NamesAModelItCannotFind PROPERTIES
+  PASS_REGULAR_EXPRESSION "cluster_calls: no_such_model: no such file, nor a model of bench/models.bench")
+
 # how dear a line another core wrote is (the state of the machine the 2-thread figures depend on)
 find_package(Threads REQUIRED)
 add_executable(core_latency core_latency.cpp)
