@@ -9,7 +9,6 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -17,22 +16,13 @@
 #include <vector>
 
 #include "bench/bench_models.h"
+#include "bench/call_times.h"
 #include "bench/vsa_peer.h"
 #include "kernels/cluster_bounds.h"
 #include "kernels/planar_clusters.h"
 
 namespace plinth::bench {
 namespace {
-
-// the q-quantile (0..1) of some call times, by the nearest rank (0 for none)
-double quantile(std::vector<double> times, double q) {
-  if (times.empty()) {
-    return 0;
-  }
-  const size_t k = std::min(times.size() - 1, size_t(q * double(times.size())));
-  std::nth_element(times.begin(), times.begin() + std::ptrdiff_t(k), times.end());
-  return times[k];
-}
 
 // adjacency + clustering, 5 mm and 30 degrees, on state.range(0) threads, as the engine runs
 // them (adjacent_planar_clusters: the adjacency beside the faces' planes). Besides the mean

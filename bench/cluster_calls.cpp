@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "bench/bench_models.h"
+#include "bench/call_times.h"
 #include "engine/model.h"
 #include "engine/process_memory.h"
 #include "kernels/planar_clusters.h"
@@ -87,10 +88,8 @@ int main(int argc, char** argv) {
     for (const double t : kept) {
       mean += t / double(kept.size());
     }
-    std::vector<double> sorted = kept;
-    std::sort(sorted.begin(), sorted.end());
-    const double median = sorted[sorted.size() / 2];
-    const double p99 = sorted[std::min(sorted.size() - 1, size_t(0.99 * double(sorted.size())))];
+    const double median = plinth::bench::quantile(kept, 0.5);
+    const double p99 = plinth::bench::quantile(kept, 0.99);
     // FNV-1a over the face clusters
     uint64_t hash = 1469598103934665603ull;
     for (const int32_t c : last.face_cluster) {
