@@ -804,15 +804,16 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
 
   // greedy merging over a set of pairs; runs over disjoint parts may go in parallel, as they
   // touch disjoint clusters. The pairs are of slots (within a part), or of faces (`of_faces`:
-  // across a border, where slots of two parts do not order as their faces do). Ties go by face
-  // order either way: queue entries name the pair by slots within a part, by faces across a
-  // border; a merge goes into the cluster of the lower lowest face, and a cluster's root slot
-  // is that of its lowest face
+  // across a border, where slots of two parts do not order as their faces do; a compile-time
+  // flag, so that the runs within parts, nearly all the pops, test it nowhere: 2% of the YCB
+  // mug's instructions). Ties go by face order either way: queue entries name the pair by slots
+  // within a part, by faces across a border; a merge goes into the cluster of the lower lowest
+  // face, and a cluster's root slot is that of its lowest face
   struct Stats {
     int64_t merges = 0, exact_checks = 0, queue_pops = 0, fits = 0, refusals = 0;
   };
-  auto run = [&](const std::vector<std::pair<int32_t, int32_t>>& pairs, bool of_faces,
-                 Stats& out_stats) {
+  auto run = [&]<bool of_faces>(const std::vector<std::pair<int32_t, int32_t>>& pairs,
+                                std::bool_constant<of_faces>, Stats& out_stats) {
     // a pair's id as a slot, and a root slot as the id that orders its cluster (its lowest face)
     const auto slot = [&](int32_t id) { return of_faces ? slot_of_face[size_t(id)] : id; };
     const auto order_id = [&](int32_t n) { return of_faces ? face_of_slot[size_t(n)] : n; };
@@ -1050,7 +1051,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       const Pairs& from = border[size_t(p)][size_t(L)];
       pairs.insert(pairs.end(), from.begin(), from.end());
     }
-    run(pairs, true, stats[size_t(level_start[size_t(L)] + k)]);
+    run(pairs, std::true_type{}, stats[size_t(level_start[size_t(L)] + k)]);
   };
   // node k of level L is done (level -1: part k): the border of each subtree above it whose
   // other half is done too, unless left for later
@@ -1066,7 +1067,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     const bool patched = part_records(p);
     Pairs inside;
     part_pairs(p, patched, inside);
-    run(inside, false, stats[size_t(p)]);
+    run(inside, std::false_type{}, stats[size_t(p)]);
     climb(-1, p);
     // no part left to start: the subtrees left waiting
     while (next_part.load() >= num_parts) {
