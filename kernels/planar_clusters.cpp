@@ -864,86 +864,34 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     PairStates& known = lease->known;
     known.reset(pairs.size());
 
-    // merge cheapest first, re-keying stale entries
-    while (!queue.empty()) {
-      const Entry e = entry_of(queue.pop());
-      ++st.queue_pops;
-      const int32_t a = find(slot(e.a));
-      const int32_t b = find(slot(e.b));
-      // the next entry's clusters and memo slot, fetched while this one is worked on (the
-      // pops go all over the part, so each would wait for its loads)
-      if (!queue.empty()) {
-        const Entry next_e = entry_of(queue.top());
-        // (a parent is mostly the root, or a step from it; the walk to the root is left to find)
-        const int32_t na = sets.parent(slot(next_e.a)), nb = sets.parent(slot(next_e.b));
-        __builtin_prefetch(&clusters[size_t(na)]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(na)]) + 64);
-        __builtin_prefetch(&clusters[size_t(nb)]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(nb)]) + 64);
-        known.prefetch(memo_key(na, nb));
-      }
-      if (a == b) {
-        continue;
-      }
-      // (the root slots by their clusters' lowest faces)
-      const int32_t order_a = order_id(a), order_b = order_id(b);
-      const int32_t lo_id = order_a < order_b ? a : b;
-      const int32_t hi_id = order_a < order_b ? b : a;
-      // an entry below the key the pair went back in at is redundant even when a side has
-      // grown since: that entry still waits (keys come out in order), and its key still bounds
-      // the cost from below (costs only grow); a refusal holds only while neither side grows
-      const PairState* seen = known.find(pair_key(lo_id, hi_id));
-      constexpr double kRefused = std::numeric_limits<double>::infinity();
-      if (seen && e.cost < seen->key &&
-          (seen->key != kRefused || seen->versions == versions(lo_id, hi_id))) {
-        continue;
-      }
-      auto refuse = [&] {
-        known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), kRefused, 0.0});
-        ++st.refusals;
-      };
-      // (lambda: the key's eigenvalue bound of the pair as it is now)
-      auto requeue = [&](double key, double lambda) {
-        queue.push(key_of({key, std::min(order_a, order_b), std::max(order_a, order_b)}));
-        known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), key, lambda});
-      };
+    constexpr double kRefused = std::numeric_limits<double>::infinity();
+    // note the pair of root slots lo_id, hi_id refused, while neither side grows
+    const auto refuse_pair = [&](int32_t lo_id, int32_t hi_id) {
+      known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), kRefused, 0.0});
+      ++st.refusals;
+    };
+    // put the pair of root slots lo_id, hi_id back into the queue at `key`, its entry named by
+    // its clusters' lowest faces, and note it (lambda: the key's eigenvalue bound of the pair as
+    // it is now). Out of line, as merge_or_refuse below, and called with the ids: the loop's
+    // code is the smaller, and no closure over its locals is made at every pop (the YCB mug
+    // 0.98 of the time on 1 and on 2 threads with both; 35.0k of its 59.6k pops come here)
+    const auto requeue_pair = [&](int32_t lo_id, int32_t hi_id, double key, double lambda)
+        __attribute__((noinline)) {
+      queue.push(key_of({key, order_id(lo_id), order_id(hi_id)}));
+      known.set(pair_key(lo_id, hi_id), {versions(lo_id, hi_id), key, lambda});
+    };
+    // after a fit that is next in the queue: refuse the pair of root slots lo_id, hi_id, or merge
+    // the cluster of the higher lowest face (hi_id) into the other. Out of line: 17.9k of the YCB
+    // mug's 59.6k pops get here, and the others (re-keys and skips) run in a tighter loop without
+    // its code
+    const auto merge_or_refuse = [&](int32_t lo_id, int32_t hi_id, const Fit& m)
+        __attribute__((noinline)) {
       Cluster& A = clusters[size_t(lo_id)];
       Cluster& B = clusters[size_t(hi_id)];
-
-      // a stale key is re-keyed with a cheap lower bound of the cost while that exceeds the
-      // queue's top; the full plane fit waits until the entry is really next. A pair re-keyed
-      // since either side last grew is not stale: the same moments give the bound kept, whose
-      // cost is at or below the key kept, which is at or below this entry's key (a lower entry
-      // was skipped above), so it goes on to the fit from that bound (12k of the YCB mug's
-      // 17.9k fits)
-      const Moments M = merged(A, B);
-      double lambda_lb = 0;
-      if (!queue.empty()) {
-        if (seen && seen->key != kRefused && seen->versions == versions(lo_id, hi_id)) {
-          lambda_lb = seen->lambda;
-        } else {
-          lambda_lb = key_eigenvalue(M);
-          const double lb = cost_of(M, lambda_lb, inv_t2);
-          if (lb > e.cost && lb > top_cost()) {
-            requeue(lb, lambda_lb);
-            continue;
-          }
-        }
-      }
-      // (Newton goes on from the bound to the eigenvalue)
-      const Fit m = fit(M, lambda_lb, inv_t2);
-      ++st.fits;
-      // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
-      // (every other entry's true cost is at least its key, so this one is still the cheapest)
-      if (m.cost > e.cost && !queue.empty() && m.cost > top_cost()) {
-        requeue(m.cost, lambda_lb);
-        continue;
-      }
-
       // refuse at once when the spread is surely too wide: spread >= 2 standard deviations
       if (2.0 * std::sqrt(m.variance) > options.thickness) {
-        refuse();
-        continue;
+        refuse_pair(lo_id, hi_id);
+        return;
       }
 
       // bounds of the merged slab and normal cone from the two clusters' bounds
@@ -974,8 +922,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       // past the angle (most refusals at a crease), else the members scanned for the exact values
       if (breaks_bounds(lo, hi, angle_bound.c)) {
         if (strays(A, m.normal) || strays(B, m.normal)) {
-          refuse();
-          continue;
+          refuse_pair(lo_id, hi_id);
+          return;
         }
         ++st.exact_checks;
         double e_lo = 0, e_hi = 0, e_radius2 = 0, e_cos = 1;
@@ -985,8 +933,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
         const Cluster& large = A.area <= B.area ? B : A;
         if (!scan(small.head, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos) ||
             !scan(large.head, m.normal, m.centroid, e_lo, e_hi, e_radius2, e_cos)) {
-          refuse();
-          continue;
+          refuse_pair(lo_id, hi_id);
+          return;
         }
         lo = e_lo;
         hi = e_hi;
@@ -1006,6 +954,75 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       sets.attach(hi_id, lo_id);
       ++version[size_t(lo_id)];
       ++st.merges;
+    };
+
+    // merge cheapest first, re-keying stale entries
+    while (!queue.empty()) {
+      const Entry e = entry_of(queue.pop());
+      ++st.queue_pops;
+      const int32_t a = find(slot(e.a));
+      const int32_t b = find(slot(e.b));
+      // the next entry's clusters and memo slot, fetched while this one is worked on (the
+      // pops go all over the part, so each would wait for its loads)
+      if (!queue.empty()) {
+        const Entry next_e = entry_of(queue.top());
+        // (a parent is mostly the root, or a step from it; the walk to the root is left to find)
+        const int32_t na = sets.parent(slot(next_e.a)), nb = sets.parent(slot(next_e.b));
+        __builtin_prefetch(&clusters[size_t(na)]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(na)]) + 64);
+        __builtin_prefetch(&clusters[size_t(nb)]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&clusters[size_t(nb)]) + 64);
+        known.prefetch(memo_key(na, nb));
+      }
+      if (a == b) {
+        continue;
+      }
+      // (the root slots by their clusters' lowest faces)
+      const int32_t order_a = order_id(a), order_b = order_id(b);
+      const int32_t lo_id = order_a < order_b ? a : b;
+      const int32_t hi_id = order_a < order_b ? b : a;
+      // an entry below the key the pair went back in at is redundant even when a side has
+      // grown since: that entry still waits (keys come out in order), and its key still bounds
+      // the cost from below (costs only grow); a refusal holds only while neither side grows
+      const PairState* seen = known.find(pair_key(lo_id, hi_id));
+      if (seen && e.cost < seen->key &&
+          (seen->key != kRefused || seen->versions == versions(lo_id, hi_id))) {
+        continue;
+      }
+      Cluster& A = clusters[size_t(lo_id)];
+      Cluster& B = clusters[size_t(hi_id)];
+
+      // a stale key is re-keyed with a cheap lower bound of the cost while that exceeds the
+      // queue's top; the full plane fit waits until the entry is really next. A pair re-keyed
+      // since either side last grew is not stale: the same moments give the bound kept, whose
+      // cost is at or below the key kept, which is at or below this entry's key (a lower entry
+      // was skipped above), so it goes on to the fit from that bound (12k of the YCB mug's
+      // 17.9k fits)
+      const Moments M = merged(A, B);
+      double lambda_lb = 0;
+      if (!queue.empty()) {
+        if (seen && seen->key != kRefused && seen->versions == versions(lo_id, hi_id)) {
+          lambda_lb = seen->lambda;
+        } else {
+          lambda_lb = key_eigenvalue(M);
+          const double lb = cost_of(M, lambda_lb, inv_t2);
+          if (lb > e.cost && lb > top_cost()) {
+            requeue_pair(lo_id, hi_id, lb, lambda_lb);
+            continue;
+          }
+        }
+      }
+      // (Newton goes on from the bound to the eigenvalue)
+      const Fit m = fit(M, lambda_lb, inv_t2);
+      ++st.fits;
+      // a stale key is a lower bound: re-key unless the true cost still beats the queue's top
+      // (every other entry's true cost is at least its key, so this one is still the cheapest)
+      if (m.cost > e.cost && !queue.empty() && m.cost > top_cost()) {
+        requeue_pair(lo_id, hi_id, m.cost, lambda_lb);
+        continue;
+      }
+
+      merge_or_refuse(lo_id, hi_id, m);
     }
     out_stats = st;
   };
