@@ -136,46 +136,85 @@ double smallest_eigenvalue_from_zero(const Moments& M, int steps) {
   return x1 > 0 ? smallest_eigenvalue_from_below(M, x1, steps - 1) : 0.0;
 }
 
-// smallest_eigenvalue_from_zero(M[i], 3) for n moments at once, two to an SSE2 register: the
-// same steps, each lane stopping where the scalar loop would break (a lane that stops keeps its
-// value), so the same values bit for bit
-void eigenvalues_from_zero_3(const Moments* M, double* out, size_t n) {
-  size_t i = 0;
+// smallest_eigenvalue_from_zero(M, 3) for two moments at once, by their invariants t, q, d (lane
+// 0 and lane 1), in an SSE2 register: the same steps, each lane stopping where the scalar loop
+// would break (a lane that stops keeps its value), so the same values bit for bit
+__m128d eigenvalues_from_zero_3(__m128d t2, __m128d q2, __m128d d2) {
   const __m128d zero = _mm_setzero_pd();
   const __m128d minus_three = _mm_set1_pd(-3.0), two = _mm_set1_pd(2.0);
-  for (; i + 2 <= n; i += 2) {
-    // (lane 0 is M[i], lane 1 M[i + 1])
-    const __m128d t2 = _mm_set_pd(M[i + 1].t, M[i].t), q2 = _mm_set_pd(M[i + 1].q, M[i].q),
-                  d2 = _mm_set_pd(M[i + 1].d, M[i].d);
-    // the closed-form first step, where the cubic at 0 is positive and falling
-    const __m128d x1 = _mm_div_pd(d2, q2);
-    __m128d active = _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(d2, zero), _mm_cmpgt_pd(q2, zero)),
-                                _mm_cmpgt_pd(x1, zero));
-    __m128d x = _mm_and_pd(active, x1);
-    // two Newton steps: on while the cubic is positive and falling and a step makes progress
-    for (int step = 0; step < 2; ++step) {
-      const __m128d p =
-          _mm_add_pd(_mm_mul_pd(_mm_sub_pd(_mm_mul_pd(_mm_sub_pd(t2, x), x), q2), x), d2);
-      const __m128d dp = _mm_sub_pd(
-          _mm_mul_pd(_mm_add_pd(_mm_mul_pd(minus_three, x), _mm_mul_pd(two, t2)), x), q2);
-      const __m128d next = _mm_sub_pd(x, _mm_div_pd(p, dp));
-      active =
-          _mm_and_pd(active, _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(p, zero), _mm_cmplt_pd(dp, zero)),
-                                        _mm_cmpgt_pd(next, x)));
-      x = _mm_or_pd(_mm_and_pd(active, next), _mm_andnot_pd(active, x));
-    }
-    // (at least 0, as the scalar's max)
-    _mm_storeu_pd(out + i, _mm_and_pd(_mm_cmpgt_pd(x, zero), x));
+  // the closed-form first step, where the cubic at 0 is positive and falling
+  const __m128d x1 = _mm_div_pd(d2, q2);
+  __m128d active = _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(d2, zero), _mm_cmpgt_pd(q2, zero)),
+                              _mm_cmpgt_pd(x1, zero));
+  __m128d x = _mm_and_pd(active, x1);
+  // two Newton steps: on while the cubic is positive and falling and a step makes progress
+  for (int step = 0; step < 2; ++step) {
+    const __m128d p =
+        _mm_add_pd(_mm_mul_pd(_mm_sub_pd(_mm_mul_pd(_mm_sub_pd(t2, x), x), q2), x), d2);
+    const __m128d dp =
+        _mm_sub_pd(_mm_mul_pd(_mm_add_pd(_mm_mul_pd(minus_three, x), _mm_mul_pd(two, t2)), x), q2);
+    const __m128d next = _mm_sub_pd(x, _mm_div_pd(p, dp));
+    active =
+        _mm_and_pd(active, _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(p, zero), _mm_cmplt_pd(dp, zero)),
+                                      _mm_cmpgt_pd(next, x)));
+    x = _mm_or_pd(_mm_and_pd(active, next), _mm_andnot_pd(active, x));
   }
-  for (; i < n; ++i) {
-    out[i] = smallest_eigenvalue_from_zero(M[i], 3);
-  }
+  // (at least 0, as the scalar's max)
+  return _mm_and_pd(_mm_cmpgt_pd(x, zero), x);
+}
+
+// the queue keys' eigenvalue bounds of merging A0 with B0 (lane 0) and A1 with B1 (lane 1):
+// smallest_eigenvalue_from_zero(moments_of(the sums), 3), two pairs to an SSE2 register in the
+// same arithmetic lane by lane (so the same values bit for bit), the covariance's invariants
+// made and not kept (the initial keys need no more: 12.3k pairs in each of the YCB mug's parts)
+void merged_key_eigenvalues_2(const Cluster& A0, const Cluster& B0, const Cluster& A1,
+                              const Cluster& B1, double out[2]) {
+  // a field of lane 0's pair and of lane 1's, summed over the pair's two clusters
+  const auto sum = [&](auto field) {
+    return _mm_add_pd(_mm_set_pd(field(A1), field(A0)), _mm_set_pd(field(B1), field(B0)));
+  };
+  const __m128d area = sum([](const Cluster& X) { return X.area; });
+  const __m128d inv_area = _mm_div_pd(_mm_set1_pd(1.0), area);
+  const __m128d cx = _mm_mul_pd(sum([](const Cluster& X) { return X.m1.x(); }), inv_area);
+  const __m128d cy = _mm_mul_pd(sum([](const Cluster& X) { return X.m1.y(); }), inv_area);
+  const __m128d cz = _mm_mul_pd(sum([](const Cluster& X) { return X.m1.z(); }), inv_area);
+  // the covariance, m2 / area - c cᵀ
+  const auto entry = [&](auto field, __m128d ci, __m128d cj) {
+    return _mm_sub_pd(_mm_mul_pd(sum(field), inv_area), _mm_mul_pd(ci, cj));
+  };
+  const __m128d xx = entry([](const Cluster& X) { return X.m2.xx; }, cx, cx);
+  const __m128d xy = entry([](const Cluster& X) { return X.m2.xy; }, cx, cy);
+  const __m128d xz = entry([](const Cluster& X) { return X.m2.xz; }, cx, cz);
+  const __m128d yy = entry([](const Cluster& X) { return X.m2.yy; }, cy, cy);
+  const __m128d yz = entry([](const Cluster& X) { return X.m2.yz; }, cy, cz);
+  const __m128d zz = entry([](const Cluster& X) { return X.m2.zz; }, cz, cz);
+  const auto mul = [](__m128d a, __m128d b) { return _mm_mul_pd(a, b); };
+  // its invariants, in moments_of's order of operations
+  const __m128d t = _mm_add_pd(_mm_add_pd(xx, yy), zz);
+  const __m128d q = _mm_sub_pd(
+      _mm_add_pd(
+          _mm_sub_pd(_mm_add_pd(_mm_sub_pd(mul(xx, yy), mul(xy, xy)), mul(xx, zz)), mul(xz, xz)),
+          mul(yy, zz)),
+      mul(yz, yz));
+  const __m128d d = _mm_add_pd(_mm_sub_pd(mul(xx, _mm_sub_pd(mul(yy, zz), mul(yz, yz))),
+                                          mul(xy, _mm_sub_pd(mul(xy, zz), mul(yz, xz)))),
+                               mul(xz, _mm_sub_pd(mul(xy, yz), mul(yy, xz))));
+  // (moments without area have invariants 0, as moments_of gives them)
+  const __m128d has_area = _mm_cmpgt_pd(area, _mm_setzero_pd());
+  _mm_storeu_pd(out, eigenvalues_from_zero_3(_mm_and_pd(has_area, t), _mm_and_pd(has_area, q),
+                                             _mm_and_pd(has_area, d)));
 }
 
 // the merge cost of moments for a smallest eigenvalue lambda of their covariance:
 // area-weighted squared distance to the plane over thickness², plus the normal spread
 double cost_of(const Moments& M, double lambda, double inv_t2) {
   return lambda * M.area * inv_t2 + std::max(0.0, M.area - M.ns.norm());
+}
+
+// cost_of(merged moments of A and B, lambda), from the clusters (the same value)
+double merged_cost(const Cluster& A, const Cluster& B, double lambda, double inv_t2) {
+  const double area = A.area + B.area;
+  return lambda * area * inv_t2 + std::max(0.0, area - (A.ns + B.ns).norm());
 }
 
 // the fitted plane of some moments
@@ -414,6 +453,15 @@ Entry entry_of(const RadixKey& k) {
   return {std::bit_cast<double>(k.hi), int32_t(uint32_t(k.lo >> 32)), int32_t(uint32_t(k.lo))};
 }
 
+// queue keys made in batches: the pairs' root slots and ids a, b (faces or slots), then their
+// merged moments' eigenvalue bounds two at a time (merged_key_eigenvalues_2)
+struct KeyBatch {
+  static constexpr size_t kSize = 64;
+  std::array<std::array<int32_t, 2>, kSize> roots;
+  std::array<std::pair<int32_t, int32_t>, kSize> ids;
+  size_t n = 0;
+};
+
 }  // namespace
 
 int planar_cluster_parts(int64_t num_faces) {
@@ -644,11 +692,15 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // faces under a root are written: a root's entry is read by other threads meanwhile)
   const int num_parts = planar_cluster_parts(nf);
   std::vector<int32_t>& part = faces.part;
+  // (and whether each part holds a face of a patch other than its root)
+  std::vector<uint8_t> part_patched(size_t(num_parts), 0);
   parallel_for_ranges(int32_t(0), nf, int32_t(8192), [&](const IndexRange<int32_t>& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       const int32_t r = flat.concurrent_find(f);
       if (r != f) {
         part[size_t(f)] = part[size_t(r)];
+        std::atomic_ref<uint8_t>(part_patched[size_t(part[size_t(r)])])
+            .store(1, std::memory_order_relaxed);
       }
     }
   });
@@ -769,8 +821,9 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // the pairs within part p, into inside, and its border edges, into border[p]: reads the sets of
   // part p's slots only, so other parts may merge meanwhile. Pairs within one patch are left
   // out (the queue's build would drop them too, but only after two finds each, and a CAD model
-  // has many); where no face of the part is in a patch (most parts of a scan), every slot is a
-  // root of its own and the test is skipped
+  // has many); where no face of the part is in a patch (a part whose patches all broke the
+  // bounds: parts without any go to part_records_keyed), every slot is a root of its own and
+  // the test is skipped
   const auto part_pairs = [&](int p, bool patched, Pairs& inside) {
     // (a closed mesh has 1.5 edges a face)
     inside.reserve(size_t(3 * (part_offsets[size_t(p) + 1] - part_offsets[size_t(p)]) / 2));
@@ -795,6 +848,76 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     }
   };
 
+  // the batch's keys into entries, and the batch emptied
+  const auto flush_keys = [&](KeyBatch& batch, std::vector<RadixKey>& entries) {
+    for (size_t k = 0; k < batch.n; k += 2) {
+      const Cluster& A0 = clusters[size_t(batch.roots[k][0])];
+      const Cluster& B0 = clusters[size_t(batch.roots[k][1])];
+      std::array<double, 2> lambda;
+      if (k + 1 < batch.n) {
+        merged_key_eigenvalues_2(A0, B0, clusters[size_t(batch.roots[k + 1][0])],
+                                 clusters[size_t(batch.roots[k + 1][1])], lambda.data());
+      } else {
+        lambda[0] = key_eigenvalue(merged(A0, B0));
+      }
+      for (size_t j = k; j < std::min(k + 2, batch.n); ++j) {
+        const double cost = merged_cost(clusters[size_t(batch.roots[j][0])],
+                                        clusters[size_t(batch.roots[j][1])], lambda[j - k], inv_t2);
+        entries.push_back(key_of({cost, batch.ids[j].first, batch.ids[j].second}));
+      }
+    }
+    batch.n = 0;
+  };
+  // the key of merging the clusters in root slots a_root and b_root, its entry named a, b, into
+  // the batch (and the batch into entries when full)
+  const auto add_key = [&](KeyBatch& batch, int32_t a_root, int32_t b_root, int32_t a, int32_t b,
+                           std::vector<RadixKey>& entries) {
+    batch.roots[batch.n] = {a_root, b_root};
+    batch.ids[batch.n++] = {a, b};
+    if (batch.n == KeyBatch::kSize) {
+      flush_keys(batch, entries);
+    }
+  };
+
+  // the records of part p where no face of it is in a coplanar patch (every part of most scans),
+  // with its pairs keyed in the same pass: each face a cluster of its own in slot order, each
+  // edge within the part keyed from its higher face, right after that face's record (the lower
+  // face's record then mostly still in the cache: keyed in a pass of their own, the YCB mug's
+  // 12.3k pairs a part read their records back from further out), its entry named by the
+  // slots, lower first, into entries; and each border edge listed from its lower face, as
+  // part_pairs lists it. The same entries as run keys from part_pairs' pairs, in another order
+  // (which the queue's pops do not depend on)
+  const auto part_records_keyed = [&](int p, std::vector<RadixKey>& entries) {
+    const int32_t n0 = int32_t(part_offsets[size_t(p)]);
+    const int32_t n1 = int32_t(part_offsets[size_t(p) + 1]);
+    sets.reset(n0, n1);
+    std::fill(version.get() + n0, version.get() + n1, 0);
+    entries.clear();
+    entries.reserve(size_t(3 * (n1 - n0) / 2));
+    KeyBatch batch;
+    for (int32_t n = n0; n < n1; ++n) {
+      const int32_t f = face_of_slot[size_t(n)];
+      init_face(f, n);
+      for (int64_t q = adj.neighbor_offsets[size_t(f)]; q < adj.neighbor_offsets[size_t(f + 1)];
+           ++q) {
+        const int32_t g = adj.neighbors[size_t(q)];
+        if (q > adj.neighbor_offsets[size_t(f)] && adj.neighbors[size_t(q - 1)] == g) {
+          continue;  // (each edge once)
+        }
+        const int p_g = part[size_t(g)];
+        if (p_g != p) {
+          if (g > f) {
+            border[size_t(p)][size_t(std::bit_width(unsigned(p ^ p_g)) - 1)].emplace_back(f, g);
+          }
+        } else if (g < f) {
+          const int32_t slot_g = slot_of_face[size_t(g)];
+          add_key(batch, slot_g, n, slot_g, n, entries);
+        }
+      }
+    }
+    flush_keys(batch, entries);
+  };
+
   auto pair_key = [](int32_t lo, int32_t hi) {
     return (uint64_t(uint32_t(lo)) << 32) | uint32_t(hi);
   };
@@ -813,7 +936,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     int64_t merges = 0, exact_checks = 0, queue_pops = 0, fits = 0, refusals = 0;
   };
   auto run = [&]<bool of_faces>(const std::vector<std::pair<int32_t, int32_t>>& pairs,
-                                std::bool_constant<of_faces>, Stats& out_stats) {
+                                std::bool_constant<of_faces>, Stats& out_stats,
+                                const ScratchLease& lease, bool keyed) {
     // a pair's id as a slot, and a root slot as the id that orders its cluster (its lowest face)
     const auto slot = [&](int32_t id) { return of_faces ? slot_of_face[size_t(id)] : id; };
     const auto order_id = [&](int32_t n) { return of_faces ? face_of_slot[size_t(n)] : n; };
@@ -826,31 +950,21 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // at every pop would bounce them between the threads)
     Stats st;
     // the queue: each pair keyed by a lower bound of its merge cost, against the clusters as
-    // they are now (in the arrays this thread's last run left)
-    const ScratchLease lease;
+    // they are now (in the arrays this thread's last run left), unless the lease's entries hold
+    // the keys already (`keyed`: part_records_keyed's)
     std::vector<RadixKey>& entries = lease->entries;
-    entries.clear();
-    entries.reserve(pairs.size());
-    // (in batches: the merged moments of each pair, then the batch's eigenvalue bounds at once)
-    constexpr size_t kBatch = 64;
-    std::array<Moments, kBatch> batch;
-    std::array<double, kBatch> batch_lambda;
-    std::array<std::pair<int32_t, int32_t>, kBatch> batch_pair;
-    for (size_t i = 0; i < pairs.size();) {
-      size_t n = 0;
-      for (; i < pairs.size() && n < kBatch; ++i) {
-        const auto [f, g] = pairs[i];
+    const size_t num_pairs = keyed ? entries.size() : pairs.size();
+    if (!keyed) {
+      entries.clear();
+      entries.reserve(pairs.size());
+      KeyBatch batch;
+      for (const auto& [f, g] : pairs) {
         const int32_t a = find(slot(f)), b = find(slot(g));
         if (a != b) {
-          batch[n] = merged(clusters[size_t(a)], clusters[size_t(b)]);
-          batch_pair[n++] = {f, g};
+          add_key(batch, a, b, f, g, entries);
         }
       }
-      eigenvalues_from_zero_3(batch.data(), batch_lambda.data(), n);
-      for (size_t k = 0; k < n; ++k) {
-        entries.push_back(key_of({cost_of(batch[k], batch_lambda[k], inv_t2), batch_pair[k].first,
-                                  batch_pair[k].second}));
-      }
+      flush_keys(batch, entries);
     }
     // (monotone: a pair goes back in only at a key above the one just taken)
     RadixQueue& queue = lease->queue;
@@ -862,7 +976,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     // one side has grown, nor another entry while one with a higher key waits for it, nor its
     // key's eigenvalue bound again while neither side has grown
     PairStates& known = lease->known;
-    known.reset(pairs.size());
+    known.reset(num_pairs);
 
     constexpr double kRefused = std::numeric_limits<double>::infinity();
     // note the pair of root slots lo_id, hi_id refused, while neither side grows
@@ -1068,7 +1182,8 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       const Pairs& from = border[size_t(p)][size_t(L)];
       pairs.insert(pairs.end(), from.begin(), from.end());
     }
-    run(pairs, std::true_type{}, stats[size_t(level_start[size_t(L)] + k)]);
+    const ScratchLease lease;
+    run(pairs, std::true_type{}, stats[size_t(level_start[size_t(L)] + k)], lease, false);
   };
   // node k of level L is done (level -1: part k): the border of each subtree above it whose
   // other half is done too, unless left for later
@@ -1077,14 +1192,23 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
       run_border(L, k);
     }
   };
-  // (each part's records and pairs made by the thread that merges it, right before; a part's
-  // records in chunks that a thread with nothing else to do may take)
+  // (each part's records and pairs made by the thread that merges it, right before: in one
+  // pass with the keys where the part has no patches, else the records in chunks that a thread
+  // with nothing else to do may take, then the pairs)
   parallel_for(0, num_parts, [&](int) {
     const int p = next_part.fetch_add(1);
-    const bool patched = part_records(p);
-    Pairs inside;
-    part_pairs(p, patched, inside);
-    run(inside, std::false_type{}, stats[size_t(p)]);
+    if (part_patched[size_t(p)] == 0) {
+      const ScratchLease lease;
+      part_records_keyed(p, lease->entries);
+      run(Pairs{}, std::false_type{}, stats[size_t(p)], lease, true);
+    } else {
+      // (the lease taken after the records, whose chunks may let this thread start another
+      // part meanwhile)
+      Pairs inside;
+      part_pairs(p, part_records(p), inside);
+      const ScratchLease lease;
+      run(inside, std::false_type{}, stats[size_t(p)], lease, false);
+    }
     climb(-1, p);
     // no part left to start: the subtrees left waiting
     while (next_part.load() >= num_parts) {

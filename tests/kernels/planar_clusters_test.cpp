@@ -385,6 +385,52 @@ TEST(PlanarClusters, PartsDependOnSizeOnly) {
   EXPECT_EQ(planar_cluster_parts(10000000), 8);
 }
 
+// FNV-1a over a clustering's face clusters
+uint64_t cluster_hash(const PlanarClusters& c) {
+  uint64_t h = 14695981039346656037ull;
+  for (const int32_t id : c.face_cluster) {
+    h = (h ^ uint32_t(id)) * 1099511628211ull;
+  }
+  return h;
+}
+
+#if defined(__x86_64__) && !defined(__FMA__)
+TEST(PlanarClusters, TheMergeOrderIsPinned) {
+  // The clusters, merges, queue pops and fits of two meshes as this version of the kernel makes
+  // them: a jittered wavy sheet in two parts (no coplanar faces: its pairs keyed in the pass
+  // that makes its records) and a generated mug (coplanar patches: its pairs keyed from the
+  // pair lists). A change that should leave every merge where it was (a faster queue, keys
+  // made elsewhere or two at a time) must leave these as they are; one that moves a merge (a
+  // key's bound, a tie, a part split) changes them, and then kPlanarClustersVersion must change
+  // with them, so that cached clusters are made again. (x86-64 without FMA, as built here: a
+  // contracted multiply-add rounds differently)
+  const Mesh sheet = jittered_grid(100, 5, [](double x, double y) {
+    return 0.03 * std::sin(4 * std::numbers::pi * x) * std::cos(3 * std::numbers::pi * y);
+  });
+  const Model mug = load_model("gen:mug:segments=1024");
+  ASSERT_EQ(planar_cluster_parts(sheet.F.rows()), 2);
+  ASSERT_EQ(planar_cluster_parts(mug.mesh.F.rows()), 2);
+  struct Pin {
+    const Mesh* mesh;
+    uint64_t hash;
+    int32_t clusters;
+    int64_t merges, pops, fits;
+  };
+  for (const Pin& pin : {Pin{&sheet, 15092780770369335350ull, 202, 19798, 77501, 20365},
+                         Pin{&mug.mesh, 17539160680228982839ull, 47, 16429, 13817, 2225}}) {
+    for (const size_t threads : {1, 2}) {
+      SCOPED_TRACE(threads);
+      const PlanarClusters c = cluster_on_threads(*pin.mesh, threads);
+      EXPECT_EQ(cluster_hash(c), pin.hash);
+      EXPECT_EQ(c.num_clusters, pin.clusters);
+      EXPECT_EQ(c.merges, pin.merges);
+      EXPECT_EQ(c.queue_pops, pin.pops);
+      EXPECT_EQ(c.fits, pin.fits);
+    }
+  }
+}
+#endif
+
 TEST(PlanarClusters, SameResultEveryRun) {
   const Model m = load_model("gen:mug:segments=96");
   const PlanarClusters a = cluster(m.mesh);
