@@ -75,8 +75,8 @@ struct Moments {
   double t, q, d;            // C's invariants: trace, sum of principal 2x2 minors, determinant
 };
 
-Moments moments_of(double area, const Eigen::Vector3d& m1, const Sym3& m2,
-                   const Eigen::Vector3d& ns) {
+[[gnu::always_inline]] inline Moments moments_inline(double area, const Eigen::Vector3d& m1,
+                                                     const Sym3& m2, const Eigen::Vector3d& ns) {
   Moments M;
   M.area = area;
   M.ns = ns;
@@ -102,6 +102,16 @@ Moments moments_of(double area, const Eigen::Vector3d& m1, const Sym3& m2,
   M.d = C.xx * (C.yy * C.zz - C.yz * C.yz) - C.xy * (C.xy * C.zz - C.yz * C.xz) +
         C.xz * (C.xy * C.yz - C.yy * C.xz);
   return M;
+}
+
+Moments moments_of(double area, const Eigen::Vector3d& m1, const Sym3& m2,
+                   const Eigen::Vector3d& ns) {
+  return moments_inline(area, m1, m2, ns);
+}
+
+// the moments of clusters A and B merged
+Moments merged_moments(const Cluster& A, const Cluster& B) {
+  return moments_inline(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns);
 }
 
 // the smallest eigenvalue of a covariance, from below: Newton on the characteristic cubic from
@@ -612,9 +622,7 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
     member_next[size_t(n)] = -1;
   };
   auto find = [&](int32_t x) { return sets.find(x); };
-  auto merged = [&](const Cluster& A, const Cluster& B) {
-    return moments_of(A.area + B.area, A.m1 + B.m1, A.m2 + B.m2, A.ns + B.ns);
-  };
+  auto merged = [&](const Cluster& A, const Cluster& B) { return merged_moments(A, B); };
   // a lower bound of the merged covariance's smallest eigenvalue from 3 Newton steps: the cost
   // it gives is a lower bound of the merge's cost (queue keys need no more), and a plane fit
   // goes on from it
