@@ -75,6 +75,8 @@ struct Moments {
   double t, q, d;            // C's invariants: trace, sum of principal 2x2 minors, determinant
 };
 
+// the moments of area, ∫ p dA, ∫ p pᵀ dA and Σ A_f n_f about their centroid, with the
+// covariance's invariants: the body of moments_of and merged_moments, inlined into each
 [[gnu::always_inline]] inline Moments moments_inline(double area, const Eigen::Vector3d& m1,
                                                      const Sym3& m2, const Eigen::Vector3d& ns) {
   Moments M;
@@ -104,6 +106,7 @@ struct Moments {
   return M;
 }
 
+// the moments of area, ∫ p dA, ∫ p pᵀ dA and Σ A_f n_f about their centroid
 Moments moments_of(double area, const Eigen::Vector3d& m1, const Sym3& m2,
                    const Eigen::Vector3d& ns) {
   return moments_inline(area, m1, m2, ns);
@@ -738,37 +741,29 @@ PlanarClusters planar_clusters(PlanarFaces faces, const MatX3i& F, const FaceAdj
   // part as one cluster, its members listed in face order, its moments summed in that order, its
   // bounds measured exactly (a patch that, by creeping along many faces, breaks the bounds stays
   // as single faces). A patch lies in its root's part, so the part's thread makes it whole.
-  // Returns whether any face of the part is then in a patch (not a root of its own)
+  // Returns whether any face of the part is then in a patch (not a root of its own). For parts
+  // with a face in a patch (part_patched); the others go to part_records_keyed
   const auto part_records = [&](int p) {
     const int32_t n0 = int32_t(part_offsets[size_t(p)]);
     const int32_t n1 = int32_t(part_offsets[size_t(p) + 1]);
     // every slot a set of its own at version 0, and every root (a face of its own, or a patch's
     // lowest face) a cluster of its own, in chunks that a thread with nothing else to do may
-    // take; whether any face is not a root
-    std::atomic<bool> in_patches{false};
+    // take
     parallel_for_ranges(n0, n1, int32_t(1024), [&](const IndexRange<int32_t>& range) {
       sets.reset(range.begin(), range.end());
       std::fill(version.get() + range.begin(), version.get() + range.end(), 0);
-      bool other = false;
       for (int32_t n = range.begin(); n < range.end(); ++n) {
         const int32_t f = face_of_slot[size_t(n)];
         if (flat.root(f) == f) {
           init_face(f, n);
-        } else {
-          other = true;
         }
-      }
-      if (other) {
-        in_patches.store(true, std::memory_order_relaxed);
       }
     });
     // every other face into its patch's root, in face order (the slots' order within a part);
-    // the patches, by their roots' slots, as each meets its first other face (a part without
-    // patches, as in most scans, skips the pass)
+    // the patches, by their roots' slots, as each meets its first other face
     std::vector<int32_t> patches;
     int64_t merges = 0;
-    const int32_t n_end = in_patches.load(std::memory_order_relaxed) ? n1 : n0;
-    for (int32_t n = n0; n < n_end; ++n) {
+    for (int32_t n = n0; n < n1; ++n) {
       const int32_t f = face_of_slot[size_t(n)];
       const int32_t r = flat.root(f);
       if (r == f) {
